@@ -1,0 +1,1 @@
+"""Strip stabilizer core: FE model, Krylov reduction, PPF stability (ROS-free)."""

@@ -1,0 +1,1 @@
+"""Shared ROS plumbing of the strip stabilizer graph (topics, QoS, conversions)."""

@@ -1,0 +1,47 @@
+"""Topic names of the strip stabilizer graph (REP 144 names, SI units, REP 103).
+
+Every topic, its type, units and QoS is listed in README.md ("Interface for the plant
+HMI"); keep the two in step.
+"""
+
+GAPS = '/strip/gaps'
+"""sensor_msgs/JointState: names gap_1..gap_5, position = measured gap [m] to the
++z magnet of each pair (nominal 0.015 m, strip centred between magnets 0.030 m apart).
+Stamp = sample time.  Published by strip_sim at the sample rate (default 1 kHz)."""
+
+FORCE_COMMAND = '/strip/force_command'
+"""sensor_msgs/JointState: names actuator_1..actuator_5 (any subset), effort = commanded
+force [N], positive towards the +z magnet.  Stamp = stamp of the gap sample answered."""
+
+FORCE_APPLIED = '/strip/force_applied'
+"""sensor_msgs/JointState: effort = force the plant applied [N] after saturation and
+command timeout (zero for a timed-out channel)."""
+
+DISPLACEMENT_TRUE = '/strip/displacement_true'
+"""sensor_msgs/JointState: position = true strip displacement [m] at the sensors
+(no noise, no offset), velocity [m/s].  For analysis only."""
+
+TENSION = '/strip/tension'
+"""std_msgs/Float64: line tension [N] from the tension meter (or the scenario)."""
+
+COIL = '/strip/coil'
+"""std_msgs/Float64MultiArray: data = [width_m, thickness_m] of the coil in the line."""
+
+SCHEDULE = '/strip/schedule'
+"""Gain schedule decision (see gain_scheduler): tension, g, K_crit, K applied, margin."""
+
+PLANT_STATUS = '/strip/plant_status'
+"""Plant status (see strip_sim): contact fault, timed-out channels, disturbances."""
+
+DIAGNOSTICS = '/diagnostics'
+CLOCK = '/clock'
+
+N_CHANNELS = 5
+
+
+def gap_names(n: int = N_CHANNELS) -> list[str]:
+    return [f'gap_{i + 1}' for i in range(n)]
+
+
+def actuator_names(n: int = N_CHANNELS) -> list[str]:
+    return [f'actuator_{i + 1}' for i in range(n)]
