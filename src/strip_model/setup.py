@@ -19,6 +19,7 @@ setup(
     entry_points={
         'console_scripts': [
             'strip-model = strip_model.cli:main',
+            'strip-analyze = strip_model.paper.cli:main',
         ],
     },
 )
