@@ -15,9 +15,18 @@ w_f = 2 pi 5 rad/s the printed formula gives a DC gain of about 978 instead of 1
 Discrete integral, eq. (66) printed as -K_int T / (1 + z^-1): its pole is at z = -1 (an
 oscillator at the Nyquist frequency), not at z = 1.  The integrator is
 -K_int T / (1 - z^-1) (backward Euler); trapezoidal is also offered.
+
+:class:`ChannelController` runs one decentralized channel with these corrected forms
+(``dc_matched`` PPF, backward-Euler integral), saturation, anti-windup by conditional
+integration and bumpless parameter changes.  Sign convention: displacement
+w = nominal_gap - gap [m] and force [N] both positive towards the +z magnet; PPF is
+positive feedback (force = +K_PPF p), the flatness loop negative feedback on w - w_ref.
 """
 
 from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -93,3 +102,205 @@ def ppf_continuous_response(omega_f: float, xi_f: float, freqs_hz) -> np.ndarray
     """Continuous PPF filter response w_f^2 / (s^2 + 2 xi w_f s + w_f^2) (eq. 23)."""
     s = 2j * np.pi * np.asarray(freqs_hz, dtype=float)
     return omega_f ** 2 / (s * s + 2 * xi_f * omega_f * s + omega_f ** 2)
+
+
+# --- Per-channel controller ------------------------------------------------------------
+
+CONTROLLER_PPF_FORMS = ('dc_matched', 'zoh')
+"""Forms a running controller accepts: both have the continuous DC gain exactly."""
+CONTROLLER_INTEGRAL_FORMS = ('backward_euler', 'trapezoid')
+
+
+def displacement_from_gap(gap_m, nominal_gap_m: float):
+    """Strip displacement w = nominal_gap - gap [m], positive towards the +z magnet.
+
+    ``gap_m`` is the measured gap to the +z magnet of the pair [m] (scalar or array).
+    """
+    if np.ndim(gap_m):
+        return nominal_gap_m - np.asarray(gap_m, dtype=float)
+    return nominal_gap_m - float(gap_m)
+
+
+def _finite_in(name: str, value, low: float, high: float, open_low: bool = False) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f'{name} must be a number, got {value!r}') from None
+    if not np.isfinite(value) or value > high or value < low or (open_low and value == low):
+        bracket = '(' if open_low else '['
+        raise ValueError(f'{name} must be in {bracket}{low:g}, {high:g}], got {value!r}')
+    return value
+
+
+@dataclass(frozen=True)
+class ChannelSettings:
+    """Settings of one PPF + flatness channel (SI units; defaults from the paper).
+
+    ``k_ppf`` [N/m] (eq. 51, default 0.8 K_crit at 600 kgf), ``filter_frequency_hz``
+    w_f / 2 pi [Hz] (5 Hz in section 5.2), ``filter_damping`` xi_f, ``k_int`` [N/(m s)]
+    (10, section 3.4), ``w_ref_m`` flatness reference [m], ``force_limit_n`` [N]
+    (180 N, section 5.1), ``gain_transfer_time_s`` decay time of the offset left by a
+    k_ppf change [s], ``restart_interval_s``: a longer interval between samples [s]
+    restarts the filter (its state no longer describes the strip).
+    """
+
+    k_ppf: float = 2000.0
+    filter_frequency_hz: float = 5.0
+    filter_damping: float = 0.7
+    k_int: float = 10.0
+    w_ref_m: float = 0.0
+    force_limit_n: float = 180.0
+    gain_transfer_time_s: float = 0.02
+    restart_interval_s: float = 0.01
+    ppf_form: str = 'dc_matched'
+    integral_form: str = 'backward_euler'
+
+    def __post_init__(self) -> None:
+        self.validate()
+
+    def with_(self, **changes) -> 'ChannelSettings':
+        """Return a validated copy with some fields changed."""
+        return dataclasses.replace(self, **changes)
+
+    def validate(self) -> None:
+        """Raise ValueError naming the first field out of its range."""
+        _finite_in('k_ppf [N/m]', self.k_ppf, 0.0, 1e6)
+        _finite_in('filter_frequency_hz [Hz]', self.filter_frequency_hz, 0.0, 1e4,
+                   open_low=True)
+        _finite_in('filter_damping', self.filter_damping, 0.0, 0.999, open_low=True)
+        _finite_in('k_int [N/(m s)]', self.k_int, 0.0, 1e6)
+        _finite_in('w_ref_m [m]', self.w_ref_m, -1.0, 1.0)
+        _finite_in('force_limit_n [N]', self.force_limit_n, 0.0, 1e5)
+        _finite_in('gain_transfer_time_s [s]', self.gain_transfer_time_s, 0.0, 100.0)
+        _finite_in('restart_interval_s [s]', self.restart_interval_s, 0.0, 100.0,
+                   open_low=True)
+        if self.ppf_form not in CONTROLLER_PPF_FORMS:
+            raise ValueError(f'ppf_form must be one of {CONTROLLER_PPF_FORMS}, '
+                             f'got {self.ppf_form!r}')
+        if self.integral_form not in CONTROLLER_INTEGRAL_FORMS:
+            raise ValueError(f'integral_form must be one of {CONTROLLER_INTEGRAL_FORMS}, '
+                             f'got {self.integral_form!r}')
+
+    @property
+    def omega_f(self) -> float:
+        """Filter frequency w_f [rad/s]."""
+        return 2 * np.pi * self.filter_frequency_hz
+
+
+class ChannelController:
+    """One decentralized channel: discrete PPF (eqs. 64-65) + integral flatness (eq. 66).
+
+    Per sample, with w the displacement [m] and dt the interval since the last sample [s]:
+    p = H_PPF(z) w (DC gain exactly 1, as the continuous w_f^2/(s^2+2 xi w_f s+w_f^2)),
+    u_int -= k_int dt (w - w_ref) (backward Euler, pole at z = 1), force =
+    sat(k_ppf p + offset + u_int) [N].  ``offset`` is the bumpless-transfer term of a
+    k_ppf change; it decays with ``gain_transfer_time_s``.
+
+    Anti-windup by conditional integration: the integrator holds in a sample where the
+    output saturates and the error pushes further into saturation, and it is clamped to
+    the force limit.  The filter is discretized for each sample's dt (cached), so a missed
+    sample keeps the DC gain and the poles right; an interval longer than
+    ``restart_interval_s`` restarts the channel from zero states.
+    """
+
+    def __init__(self, settings: ChannelSettings | None = None):
+        self.settings = settings if settings is not None else ChannelSettings()
+        self._coeffs: dict = {}
+        self.restarts = 0
+        self.reset()
+
+    def reset(self) -> None:
+        """Zero the filter, the integrator and the transfer offset (output becomes 0)."""
+        self._y1 = self._y2 = 0.0  # past inputs w [m]
+        self._p1 = self._p2 = 0.0  # past filter outputs [m]
+        self.integrator_n = 0.0
+        self.offset_n = 0.0
+        self.force_n = 0.0
+        self.saturated = False
+        self._last_error = 0.0
+
+    @property
+    def filter_output_m(self) -> float:
+        """Latest PPF filter output p [m]."""
+        return self._p1
+
+    def configure(self, **changes) -> ChannelSettings:
+        """Change settings between samples without a bump in the output.
+
+        Validates first: on ValueError nothing changes.  A new k_ppf leaves the force
+        offset (k_old - k_new) p, decaying with gain_transfer_time_s; a new filter keeps
+        the past outputs (position and velocity) of the filter; the integrator holds
+        force, so a new k_int or w_ref changes only its rate.  A lower force limit
+        clamps the integrator.
+        """
+        new = self.settings.with_(**changes)
+        old = self.settings
+        if new.k_ppf != old.k_ppf:
+            self.offset_n += (old.k_ppf - new.k_ppf) * self._p1
+            if new.gain_transfer_time_s == 0.0:
+                self.offset_n = 0.0
+        if (new.filter_frequency_hz, new.filter_damping, new.ppf_form) != \
+                (old.filter_frequency_hz, old.filter_damping, old.ppf_form):
+            self._coeffs.clear()
+        limit = new.force_limit_n
+        self.integrator_n = float(np.clip(self.integrator_n, -limit, limit))
+        self.settings = new
+        return new
+
+    def coefficients(self, dt: float):
+        """(b0, b1, b2, a1, a2) of p/w = (b0 + b1 z^-1 + b2 z^-2)/(1 + a1 z^-1 + a2 z^-2)."""
+        key = round(dt * 1e9)
+        c = self._coeffs.get(key)
+        if c is None:
+            s = self.settings
+            num, den = ppf_discrete(s.omega_f, s.filter_damping, dt, s.ppf_form)
+            c = (float(num[0]), float(num[1]), float(num[2]), float(den[1]), float(den[2]))
+            if len(self._coeffs) > 64:
+                self._coeffs.clear()
+            self._coeffs[key] = c
+        return c
+
+    def step(self, w_m: float, dt: float) -> float:
+        """Advance one sample: displacement w [m], interval dt [s] -> force [N].
+
+        Raises ValueError for a non-finite w or a non-positive dt, with the state
+        untouched: a bad measurement never reaches the output.
+        """
+        w = float(w_m)
+        dt = float(dt)
+        if not np.isfinite(w) or abs(w) > 1.0:
+            raise ValueError(f'displacement must be finite and below 1 m, got {w_m!r} m')
+        if not np.isfinite(dt) or dt <= 0:
+            raise ValueError(f'sample interval must be positive, got {dt!r} s')
+        s = self.settings
+        if dt > s.restart_interval_s:
+            self.reset()
+            self.restarts += 1
+        b0, b1, b2, a1, a2 = self.coefficients(dt)
+        p = b0 * w + b1 * self._y1 + b2 * self._y2 - a1 * self._p1 - a2 * self._p2
+        self._y2, self._y1 = self._y1, w
+        self._p2, self._p1 = self._p1, p
+        if self.offset_n:
+            tau = s.gain_transfer_time_s
+            self.offset_n = self.offset_n * np.exp(-dt / tau) if tau > 0 else 0.0
+            if abs(self.offset_n) < 1e-9:
+                self.offset_n = 0.0
+        u_ppf = s.k_ppf * p + self.offset_n
+        error = w - s.w_ref_m
+        if s.integral_form == 'trapezoid':
+            delta = -s.k_int * dt * 0.5 * (error + self._last_error)
+        else:
+            delta = -s.k_int * dt * error
+        self._last_error = error
+        limit = s.force_limit_n
+        trial = u_ppf + self.integrator_n + delta
+        if not (abs(trial) > limit and delta * trial > 0):
+            self.integrator_n = min(max(self.integrator_n + delta, -limit), limit)
+        total = u_ppf + self.integrator_n
+        self.saturated = abs(total) > limit
+        force = min(max(total, -limit), limit)
+        if not np.isfinite(force):  # unreachable with validated inputs; fail safe anyway
+            self.reset()
+            force = 0.0
+        self.force_n = force
+        return force
