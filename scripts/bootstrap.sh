@@ -22,8 +22,8 @@ fi
 [ -n "$py" ] || { echo "bootstrap: Python 3.11 is required (set PYTHON=...)" >&2; exit 1; }
 echo "bootstrap: preparing $venv" >&2
 [ -x "$venv/bin/python" ] || "$py" -m venv "$venv"
-"$venv/bin/python" -m pip install -q --disable-pip-version-check -r "$root/requirements.lock"
+PYTHONWARNINGS=ignore "$venv/bin/python" -m pip install -q --disable-pip-version-check -r "$root/requirements.lock"
 args=()
 for p in "${present[@]}"; do args+=(-e "$root/src/$p"); done
-[ ${#args[@]} -eq 0 ] || "$venv/bin/python" -m pip install -q --disable-pip-version-check --no-deps --no-build-isolation "${args[@]}"
+[ ${#args[@]} -eq 0 ] || PYTHONWARNINGS=ignore "$venv/bin/python" -m pip install -q --disable-pip-version-check --no-deps --no-build-isolation "${args[@]}"
 echo "$want" > "$stamp"

@@ -11,6 +11,7 @@ setup(
         ('share/' + package_name, ['package.xml']),
     ],
     install_requires=['setuptools'],
+    package_data={'strip_model': ['data/*.json']},
     zip_safe=True,
     maintainer='Strip stabilizer developers',
     maintainer_email='dev@strip-stabilizer.invalid',

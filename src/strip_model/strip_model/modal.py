@@ -58,33 +58,40 @@ def _sign_changes(line: np.ndarray, floor: float) -> int:
     return int(np.count_nonzero(np.diff(signs)))
 
 
-def label_mode(model: StripFEModel, shape: np.ndarray) -> tuple[int, int]:
-    """(nx, my) nodal-line counts of one mode shape (free-DOF vector)."""
+def _grid_operator(model: StripFEModel, n_x: int, n_y: int):
+    """Operator sampling w on an n_x x n_y grid (roller rows excluded): (ops, shape)."""
     p = model.params
-    nx_pts, ny_pts = LABEL_GRID
-    xs = np.linspace(0.0, p.width_m, nx_pts)
-    ys = np.linspace(0.0, p.length_m, ny_pts)[1:-1]
+    xs = np.linspace(0.0, p.width_m, n_x)
+    ys = np.linspace(0.0, p.length_m, n_y + 2)[1:-1]
     gx, gy = np.meshgrid(xs, ys)
-    w = model.displacement_at(shape, np.array([gx.ravel(), gy.ravel()])).reshape(gx.shape)
+    return model.point_operator(np.array([gx.ravel(), gy.ravel()])), gx.shape
+
+
+def label_from_grid(w: np.ndarray) -> tuple[int, int]:
+    """(nx, my) nodal-line counts of a mode sampled on a grid (rows along the strip)."""
     floor = 0.05 * np.abs(w).max()
     row = w[np.argmax(np.sum(w * w, axis=1)), :]     # across the width
     col = w[:, np.argmax(np.sum(w * w, axis=0))]     # along the strip
     return _sign_changes(row, floor), _sign_changes(col, floor)
 
 
+def label_mode(model: StripFEModel, shape: np.ndarray) -> tuple[int, int]:
+    """(nx, my) nodal-line counts of one mode shape (free-DOF vector)."""
+    op, grid = _grid_operator(model, *LABEL_GRID)
+    return label_from_grid((op @ shape).reshape(grid))
+
+
 def modal_analysis(model: StripFEModel, tension_n: float, n_modes: int = 20) -> list[Mode]:
     """Modes of the strip at tension T [N], lowest first, labelled (Table 2, Fig. 5)."""
     freqs, shapes = solve_modes(model, tension_n, n_modes)
     at_sensors = model.outputs @ shapes  # (n_act, n_modes)
-    p = model.params
-    xs = np.linspace(0.0, p.width_m, 25)
-    ys = np.linspace(0.0, p.length_m, 41)
-    gx, gy = np.meshgrid(xs, ys)
-    peak = np.abs(model.displacement_at(shapes, np.array([gx.ravel(), gy.ravel()]))).max(axis=0)
+    op, grid = _grid_operator(model, *LABEL_GRID)
+    sampled = op @ shapes
     modes = []
     for i, f in enumerate(freqs):
-        nx, my = label_mode(model, shapes[:, i])
-        seen = float(np.abs(at_sensors[:, i]).max() / peak[i])
+        w = sampled[:, i].reshape(grid)
+        nx, my = label_from_grid(w)
+        seen = float(np.abs(at_sensors[:, i]).max() / np.abs(w).max())
         modes.append(Mode(float(f), nx, my, seen, tuple(float(v) for v in at_sensors[:, i])))
     return modes
 

@@ -9,16 +9,17 @@ resultants N = h * sigma [N/m] for T = 1 N:
     roller edges do not let the strip contract across its width, so the lateral strain
     is zero (eps_xx = 0  =>  sigma_xx = nu sigma_yy).  The paper's prestress analysis
     reports a uniform stress over the whole strip; this is the uniform state with the
-    clamps' Poisson restraint, and it reproduces Table 2 within 0.3 %.
+    clamps' Poisson restraint, and it reproduces Table 2 within 0.25 % (0.75 % at
+    800 kgf, rows 8-10).
 ``uniaxial``
     sigma_yy = T / (W h), sigma_xx = 0: a strip free to contract.  Misses the
     cross-width modes of Table 2 by 20-50 % (they depend on the lateral stress).
 ``plane_stress``
     The plane-stress solution with both roller edges clamped (u_x = 0), the lower
     roller fixed and the upper roller a rigid edge carrying the tension.  The lateral
-    stress is nu*sigma_yy at the rollers and decays into the span, turning slightly
-    compressive mid-span; on a 0.8 mm strip that compression makes the linear model
-    predict wrinkling, which the pilot line does not show.
+    stress is about nu*sigma_yy at the rollers but decays within a fraction of the width
+    into the span (slightly compressive mid-span), so the cross-width modes come out
+    nearly as low as with ``uniaxial``: it misses Table 2 as badly.
 """
 
 from __future__ import annotations

@@ -1,0 +1,228 @@
+"""`strip-model`: natural modes, DC gain, stability limit and reduction from the command line.
+
+Tables for people by default, ``--json`` for machines (one object per tension).  Every
+geometry, material, mesh and actuator option is named after the StripParameters field.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import sys
+import time
+
+import numpy as np
+
+from .params import KGF_TO_N, PRESTRESS_MODELS, StripParameters, n_to_kgf, validate_tension
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, no usage dump
+        raise _UsageError(message)
+
+
+class _UsageError(Exception):
+    pass
+
+
+def _add_model_options(parser: argparse.ArgumentParser) -> None:
+    d = StripParameters()
+    g = parser.add_argument_group('strip model (StripParameters fields, SI units)')
+    for name in ('width_m', 'length_m', 'thickness_m', 'youngs_modulus_pa', 'poisson_ratio',
+                 'density_kg_m3'):
+        g.add_argument('--' + name.replace('_', '-'), dest=name, type=float,
+                       default=getattr(d, name), metavar='X',
+                       help=f'(default {getattr(d, name):g})')
+    for name in ('mesh_nx', 'mesh_ny'):
+        g.add_argument('--' + name.replace('_', '-'), dest=name, type=int,
+                       default=getattr(d, name), metavar='N',
+                       help=f'elements (default {getattr(d, name)})')
+    g.add_argument('--actuator-offsets-m', dest='actuator_offsets_m', type=float, nargs='+',
+                   default=list(d.actuator_offsets_m), metavar='X',
+                   help='actuator positions from the strip centreline [m] '
+                        '(default -0.5 -0.25 0 0.25 0.5)')
+    g.add_argument('--actuator-y-m', dest='actuator_y_m', type=float, default=None,
+                   metavar='Y', help='height of the actuator row [m] (default mid-height)')
+    g.add_argument('--prestress', choices=PRESTRESS_MODELS, default=d.prestress,
+                   help='in-plane prestress model (default %(default)s)')
+
+
+def _add_tension_options(parser: argparse.ArgumentParser, default_kgf=(600.0,)) -> None:
+    g = parser.add_mutually_exclusive_group()
+    g.add_argument('--tension-kgf', type=float, nargs='+', metavar='T',
+                   help=f'line tension(s) in kgf (1 kgf = {KGF_TO_N} N); '
+                        f'default {" ".join(f"{t:g}" for t in default_kgf)}')
+    g.add_argument('--tension-n', type=float, nargs='+', metavar='T',
+                   help='line tension(s) in N')
+    parser.set_defaults(default_tension_kgf=list(default_kgf))
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog='strip-model', description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest='command', required=True, parser_class=_Parser)
+
+    def command(name, help_text, tensions=(600.0,)):
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        _add_tension_options(p, tensions)
+        _add_model_options(p)
+        p.add_argument('--json', action='store_true', help='print JSON, one object per tension')
+        return p
+
+    p = command('modes', 'natural frequencies and (nx, my) mode labels (Table 2)')
+    p.add_argument('--n-modes', type=int, default=20, help='modes to compute (default 20)')
+    p.add_argument('--all', action='store_true',
+                   help='list every mode, not only those the actuator row sees')
+    command('dc-gain', 'DC gain matrix g = C K^-1 B in m/N (eq. 48)')
+    p = command('kcrit', 'equal-gain PPF stability limit K_crit = 1/lambda_max(g) (eq. 50)')
+    p.add_argument('--negative-stiffness-n-per-m', type=float, default=0.0, metavar='K',
+                   help='actuator negative stiffness per pair [N/m] (biased magnets)')
+    p = command('reduce', 'Krylov reduction (q per input) and its accuracy (section 2.4)')
+    p.add_argument('--q', type=int, default=16, help='Krylov vectors per input (default 16)')
+    p.add_argument('--beta', type=float, default=1e-3, help='Rayleigh beta [s] (default 1e-3)')
+    p.add_argument('--f-max-hz', type=float, default=50.0, help='band checked (default 50)')
+    p.add_argument('--dt', type=float, default=1e-3, help='step for --export [s]')
+    p.add_argument('--export', metavar='FILE.npz',
+                   help='write A, B, C (continuous) and Ad, Bd (exact ZOH at --dt)')
+    command('summary', 'our numbers beside the paper (Table 2, eq. 62, Table 3)',
+            (600.0, 800.0, 1300.0))
+    return parser
+
+
+def _params(args) -> StripParameters:
+    fields = {f.name for f in dataclasses.fields(StripParameters)}
+    values = {k: v for k, v in vars(args).items() if k in fields}
+    values['actuator_offsets_m'] = tuple(values['actuator_offsets_m'])
+    return StripParameters(**values)
+
+
+def _tensions_n(args) -> list[float]:
+    if args.tension_n is not None:
+        values = args.tension_n
+    else:
+        values = [t * KGF_TO_N for t in (args.tension_kgf or args.default_tension_kgf)]
+    return [validate_tension(t) for t in values]
+
+
+def _head(tension_n: float) -> dict:
+    return {'tension_kgf': n_to_kgf(tension_n), 'tension_n': tension_n}
+
+
+def _modes(model, args, tension_n):
+    from .modal import modal_analysis, visible_modes
+    if not 1 <= args.n_modes <= 200:
+        raise ValueError(f'--n-modes must be 1..200, got {args.n_modes}')
+    modes = modal_analysis(model, tension_n, args.n_modes)
+    shown = modes if args.all else visible_modes(modes)
+    return {**_head(tension_n), 'modes': [
+        {'frequency_hz': m.frequency_hz, 'nx': m.nx, 'my': m.my,
+         'visibility': m.visibility} for m in shown]}
+
+
+def _dc_gain(model, args, tension_n):
+    from .stability import dc_gain
+    return {**_head(tension_n), 'g': dc_gain(model, tension_n).tolist(), 'units': 'm/N'}
+
+
+def _kcrit(model, args, tension_n):
+    from .stability import dc_gain, k_crit_equal
+    k_neg = float(args.negative_stiffness_n_per_m)
+    if not np.isfinite(k_neg) or k_neg < 0:
+        raise ValueError(f'--negative-stiffness-n-per-m must be >= 0, got {k_neg}')
+    kc = k_crit_equal(dc_gain(model, tension_n, extra_stiffness_n_per_m=-k_neg))
+    return {**_head(tension_n), 'k_crit': kc, 'negative_stiffness_n_per_m': k_neg,
+            'units': 'N/m'}
+
+
+def _reduce(model, args, tension_n):
+    from .krylov import full_frequency_response, full_moments, reduce
+    from .plant import zoh_discretize
+    if not 1 <= args.q <= 200:
+        raise ValueError(f'--q must be 1..200, got {args.q}')
+    if not np.isfinite(args.beta) or args.beta < 0:
+        raise ValueError(f'--beta must be >= 0, got {args.beta}')
+    if not np.isfinite(args.f_max_hz) or args.f_max_hz <= 0:
+        raise ValueError(f'--f-max-hz must be > 0, got {args.f_max_hz}')
+    reduced = reduce(model, tension_n, q=args.q, rayleigh_beta=args.beta)
+    n_mom = min(reduced.block_sizes)
+    mr, mf = reduced.moments(tension_n, n_mom), full_moments(model, tension_n, n_mom)
+    moment_err = [float(np.abs(mr[k] - mf[k]).max() / np.abs(mf[k]).max())
+                  for k in range(n_mom)]
+    freqs = np.linspace(0.0, args.f_max_hz, 201)[1:]
+    h_full = full_frequency_response(model, freqs, tension_n, rayleigh_beta=args.beta)
+    h_red = reduced.frequency_response(freqs, tension_n)
+    rel = np.abs(h_full - h_red).max(axis=0) / np.abs(h_full).max(axis=0)
+    out = {**_head(tension_n), 'q_per_input': list(reduced.block_sizes),
+           'order': reduced.order, 'max_moment_rel_error': max(moment_err),
+           'dc_gain_rel_error': moment_err[0],
+           'compliance_max_rel_error': float(rel.max()),
+           'compliance_band_hz': [0.0, args.f_max_hz]}
+    if args.export:
+        a, b, c = reduced.state_space(tension_n)
+        ad, bd = zoh_discretize(a, b, args.dt)
+        path = args.export if len(_tensions_n(args)) == 1 else \
+            args.export.replace('.npz', '') + f'_{tension_n:.0f}N.npz'
+        np.savez(path, A=a, B=b, C=c, Ad=ad, Bd=bd, dt=args.dt, tension_n=tension_n)
+        out['export'] = path
+    return out
+
+
+def _print_table(command: str, results: list[dict]) -> None:
+    for r in results:
+        print(f"T = {r['tension_kgf']:.1f} kgf ({r['tension_n']:.1f} N)")
+        if command == 'modes':
+            print('   #   f [Hz]   (nx,my)  seen')
+            for i, m in enumerate(r['modes'], 1):
+                print(f"  {i:2d} {m['frequency_hz']:9.4f}  ({m['nx']},{m['my']})  "
+                      f"{m['visibility']:.2f}")
+        elif command == 'dc-gain':
+            print('  g [1e-3 m/N]:')
+            for row in np.asarray(r['g']) * 1e3:
+                print('   ' + ' '.join(f'{v:8.4f}' for v in row))
+        elif command == 'kcrit':
+            extra = (f" (with magnet negative stiffness {r['negative_stiffness_n_per_m']:g} N/m)"
+                     if r['negative_stiffness_n_per_m'] else '')
+            print(f"  K_crit = {r['k_crit']:.1f} N/m{extra}")
+        elif command == 'reduce':
+            print(f"  q per input {r['q_per_input']}, order {r['order']}")
+            print(f"  max moment error {r['max_moment_rel_error']:.2e}, DC error "
+                  f"{r['dc_gain_rel_error']:.2e}, compliance error over "
+                  f"{r['compliance_band_hz'][1]:g} Hz {r['compliance_max_rel_error']:.2e} "
+                  f'of peak')
+            if 'export' in r:
+                print(f"  exported {r['export']}")
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        tensions = _tensions_n(args)
+        params = _params(args)
+        if args.command == 'summary':
+            from .summary import paper_comparison, print_comparison
+            started = time.perf_counter()
+            result = paper_comparison(params, tensions)
+            result['elapsed_s'] = time.perf_counter() - started
+            if args.json:
+                print(json.dumps(result, indent=1))
+            else:
+                print_comparison(result)
+            return 0
+        from .fem import build_fe_model
+        model = build_fe_model(params)
+        handler = {'modes': _modes, 'dc-gain': _dc_gain, 'kcrit': _kcrit,
+                   'reduce': _reduce}[args.command]
+        results = [handler(model, args, t) for t in tensions]
+    except (_UsageError, ValueError) as exc:
+        print(f'strip-model: error: {exc}', file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(results, indent=1))
+    else:
+        _print_table(args.command, results)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
