@@ -1,0 +1,161 @@
+"""`strip-bag`: record, play, info, analyze and recover strip stabilizer sessions.
+
+User errors print one line `strip-bag: error: ...` and exit 2; rclpy is imported only by
+`record` and `play`.
+"""
+
+import argparse
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+
+class UsageError(Exception):
+    """A bad path, option or file, reported in one line."""
+
+
+def _positive(kind):
+    def parse(text):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f'not a number: {text!r}') from None
+        if value < 0:
+            raise argparse.ArgumentTypeError(f'must be >= 0: {text!r}')
+        return value
+    return parse
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog='strip-bag', description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest='command', required=True)
+
+    rec = sub.add_parser('record', help='record the graph to DIR/NAME (MCAP, rosbag2 layout)')
+    rec.add_argument('--output', required=True, metavar='DIR', help='parent folder of the bag')
+    rec.add_argument('--name', help='bag folder name (default: local time)')
+    rec.add_argument('--topics', nargs='+', metavar='T', help='record only these topics')
+    rec.add_argument('--params-file', metavar='FILE', help='parameter file to store in the bag')
+    rec.add_argument('--scenario', metavar='FILE', help='scenario file to store in the bag')
+    rec.add_argument('--compression', choices=('zstd', 'lz4', 'none'), default='zstd')
+    rec.add_argument('--chunk-interval', type=_positive(float), default=0.5, metavar='S',
+                     help='close a chunk at least every S seconds (bounds SIGKILL loss)')
+    rec.add_argument('--chunk-size', type=_positive(int), default=1 << 20, metavar='BYTES')
+    rec.add_argument('--max-bag-size', type=_positive(int), default=0, metavar='BYTES')
+    rec.add_argument('--max-bag-duration', type=_positive(float), default=0.0, metavar='S')
+    rec.add_argument('--queue-size', type=_positive(int), default=200_000, metavar='N')
+    rec.add_argument('--discovery-period', type=_positive(float), default=0.5, metavar='S')
+
+    play = sub.add_parser('play', help='republish a recording with its original timing')
+    play.add_argument('bag', metavar='BAG')
+    play.add_argument('--rate', type=_positive(float), default=1.0, help='speed factor')
+    play.add_argument('--topics', nargs='+', metavar='T', help='play only these topics')
+    play.add_argument('--loop', action='store_true', help='play again and again')
+    play.add_argument('--clock', action='store_true',
+                      help='publish /clock from the recording time (for use_sim_time)')
+    play.add_argument('--clock-rate', type=_positive(float), default=100.0, metavar='HZ')
+    play.add_argument('--start-delay', type=_positive(float), default=0.5, metavar='S',
+                      help='wait this long after creating publishers (discovery)')
+
+    info = sub.add_parser('info', help='duration, topics, types, counts, rates, size')
+    info.add_argument('bag', metavar='BAG')
+
+    ana = sub.add_parser('analyze', help='vibration, spectra, flatness, gains, faults')
+    ana.add_argument('bag', metavar='BAG')
+    ana.add_argument('--out', metavar='DIR', help='output folder (default: BAG/analysis)')
+    ana.add_argument('--window', type=_positive(float), default=0.5, metavar='S',
+                     help='sliding window of RMS and peak [s]')
+    ana.add_argument('--no-progress', action='store_true')
+
+    recv = sub.add_parser('recover', help='rebuild a complete, indexed copy of a damaged bag')
+    recv.add_argument('bag', metavar='BAG')
+    recv.add_argument('--output', metavar='NEW_BAG',
+                      help='new bag folder (default: BAG-recovered)')
+    return parser
+
+
+def cmd_record(args) -> int:
+    from strip_bag.bagwriter import BagWriter, QueuedBagWriter, copy_into_bag
+    from strip_bag.record import bag_folder
+    output = Path(args.output)
+    for label, path in (('parameter file', args.params_file), ('scenario', args.scenario)):
+        if path and not Path(path).is_file():
+            raise UsageError(f'{label} {path} does not exist')
+    if args.name and (os.sep in args.name or args.name in ('.', '..')):
+        raise UsageError(f'--name must be a plain folder name, not {args.name!r}')
+    folder = bag_folder(output, args.name)
+    if folder.exists():
+        raise UsageError(f'{folder} exists already; choose another --name')
+    try:
+        output.mkdir(parents=True, exist_ok=True)
+        if not os.access(output, os.W_OK):
+            raise PermissionError(13, 'Permission denied')
+        bag = BagWriter(folder, compression=args.compression, chunk_size=args.chunk_size,
+                        chunk_interval_s=args.chunk_interval, max_bag_size=args.max_bag_size,
+                        max_bag_duration_s=args.max_bag_duration)
+        if args.params_file:
+            copy_into_bag(bag, args.params_file, 'params.yaml')
+        if args.scenario:
+            copy_into_bag(bag, args.scenario, 'scenario.yaml')
+        session = {'started': time.strftime('%Y-%m-%dT%H:%M:%S%z'),
+                   'host': platform.node(), 'command': ' '.join(sys.argv),
+                   'params_file': str(args.params_file or ''),
+                   'scenario_file': str(args.scenario or ''),
+                   'ros_domain_id': os.environ.get('ROS_DOMAIN_ID', '0')}
+        bag.add_metadata('strip_bag_session', session)
+        bag.custom_data.update({'strip_bag.' + k: v for k, v in session.items()})
+    except OSError as exc:
+        raise UsageError(f'cannot write the bag in {output}: {exc.strerror or exc}') from None
+    from strip_bag.record import run
+    return run(QueuedBagWriter(bag, args.queue_size), args.topics, args.discovery_period)
+
+
+def cmd_play(args) -> int:
+    from strip_bag.bagreader import open_bag
+    from strip_bag.play import play
+    return play(open_bag(args.bag), rate=args.rate, topics=args.topics, loop=args.loop,
+                clock=args.clock, clock_rate_hz=args.clock_rate, start_delay_s=args.start_delay)
+
+
+def cmd_info(args) -> int:
+    from strip_bag.info import bag_info, format_info
+    print(format_info(bag_info(args.bag)))
+    return 0
+
+
+def cmd_analyze(args) -> int:
+    from strip_bag.analyze import analyze
+    out = Path(args.out) if args.out else None
+    summary = analyze(args.bag, out, window_s=args.window, progress=not args.no_progress)
+    print(summary)
+    return 0
+
+
+def cmd_recover(args) -> int:
+    from strip_bag.recover import recover
+    report = recover(args.bag, args.output)
+    print(report.text())
+    return 0 if report.ok else 1
+
+
+COMMANDS = {'record': cmd_record, 'play': cmd_play, 'info': cmd_info,
+            'analyze': cmd_analyze, 'recover': cmd_recover}
+
+
+def main(argv=None) -> int:
+    from strip_bag.bagreader import BagError
+    args = build_parser().parse_args(argv)
+    try:
+        return COMMANDS[args.command](args)
+    except (UsageError, BagError) as exc:
+        print(f'strip-bag: error: {exc}', file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

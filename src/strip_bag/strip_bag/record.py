@@ -1,0 +1,176 @@
+"""The recorder node: raw subscriptions to every topic of the graph, written to an MCAP bag.
+
+Topics are discovered by polling the graph every `discovery_period_s`; each new topic gets
+a raw (serialized CDR) subscription whose QoS matches its publishers the way rosbag2
+chooses it: reliable only if every publisher is reliable (a best-effort subscription
+receives from both), transient-local only if every publisher is (to get latched values).
+Callbacks only put bytes in a queue; a writer thread compresses and writes.
+"""
+
+import signal
+import sys
+import threading
+import time
+from importlib import import_module
+from pathlib import Path
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from strip_bag import msgdefs
+from strip_bag.bagwriter import INFINITE_DURATION, QueuedBagWriter
+
+ALWAYS = ('/diagnostics', '/rosout', '/parameter_events', '/clock')
+SUBSCRIPTION_DEPTH = 1000
+"""Deep enough to ride out a writer-thread or GIL stall of a second at 1 kHz."""
+
+
+def message_class(type_name: str):
+    """The Python class of 'pkg/msg/Type'."""
+    pkg, kind, name = msgdefs.split_type(type_name)
+    return getattr(import_module(f'{pkg}.{kind}'), name)
+
+
+def _duration_dict(duration) -> dict:
+    ns = duration.nanoseconds
+    if ns <= 0 or ns >= INFINITE_DURATION['sec'] * 10**9:
+        return dict(INFINITE_DURATION)
+    return {'sec': ns // 10**9, 'nsec': ns % 10**9}
+
+
+def qos_to_dict(qos) -> dict:
+    """An rclpy QoSProfile as rosbag2 writes it in metadata version 9."""
+    def enum_name(value):
+        return value.name.lower()
+    return {'history': enum_name(qos.history), 'depth': int(qos.depth),
+            'reliability': enum_name(qos.reliability), 'durability': enum_name(qos.durability),
+            'deadline': _duration_dict(qos.deadline), 'lifespan': _duration_dict(qos.lifespan),
+            'liveliness': enum_name(qos.liveliness),
+            'liveliness_lease_duration': _duration_dict(qos.liveliness_lease_duration),
+            'avoid_ros_namespace_conventions': bool(qos.avoid_ros_namespace_conventions)}
+
+
+def subscription_qos(publisher_qos: list) -> QoSProfile:
+    """QoS that receives from all these publishers (rosbag2's adaptation rule)."""
+    reliable = bool(publisher_qos) and all(
+        q.reliability == ReliabilityPolicy.RELIABLE for q in publisher_qos)
+    latched = bool(publisher_qos) and all(
+        q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in publisher_qos)
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=SUBSCRIPTION_DEPTH,
+        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+class Recorder(Node):
+    """Subscribes raw to the graph's topics and feeds a QueuedBagWriter."""
+
+    def __init__(self, writer: QueuedBagWriter, topics=None, discovery_period_s=0.5,
+                 **kwargs):
+        super().__init__('strip_bag_recorder', **kwargs)
+        self.writer = writer
+        self.wanted = set(topics) if topics else None
+        self.topic_ids: dict[str, int] = {}
+        self.skipped: dict[str, str] = {}
+        self._raw_subscriptions = []
+        self._reported_error = False
+        self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.create_timer(discovery_period_s, self.discover)
+        self.create_timer(1.0, self.publish_diagnostics)
+        self.discover()
+
+    def discover(self):
+        """Subscribes to every new (wanted) topic of a known message type."""
+        for name, types in self.get_topic_names_and_types():
+            if name in self.topic_ids or name in self.skipped:
+                continue
+            if self.wanted is not None and name not in self.wanted:
+                continue
+            infos = self.get_publishers_info_by_topic(name)
+            if not infos and name not in ALWAYS:
+                continue  # only subscribers so far: wait for a publisher to learn its QoS
+            type_name = types[0]
+            try:
+                cls = message_class(type_name)
+                topic_id = self.writer.call(self.writer.bag.add_topic, name, type_name,
+                                            [qos_to_dict(i.qos_profile) for i in infos])
+            except (ImportError, AttributeError, msgdefs.MessageDefinitionError) as exc:
+                self.skipped[name] = str(exc)
+                self.get_logger().warning(f'not recording {name} ({type_name}): {exc}')
+                continue
+            except OSError as exc:
+                self.skipped[name] = str(exc)
+                self.get_logger().error(f'cannot add {name} to the bag: {exc}')
+                continue
+            if len(types) > 1:
+                self.get_logger().warning(f'{name} has several types {types}; '
+                                          f'recording {type_name}')
+            self.topic_ids[name] = topic_id
+            put = self.writer.put
+            self._raw_subscriptions.append(self.create_subscription(
+                cls, name, lambda data, tid=topic_id: put(tid, data, time.time_ns()),
+                subscription_qos([i.qos_profile for i in infos]), raw=True))
+            self.get_logger().info(f'recording {name} [{type_name}]')
+
+    def publish_diagnostics(self):
+        w = self.writer
+        status = DiagnosticStatus(name='strip_bag: recorder', hardware_id='strip_bag')
+        if w.error:
+            status.level, status.message = DiagnosticStatus.ERROR, w.error
+            if not self._reported_error:
+                self._reported_error = True
+                self.get_logger().error(f'{w.error}: messages are being discarded')
+        elif w.dropped:
+            status.level = DiagnosticStatus.WARN
+            status.message = f'{w.dropped} messages dropped (writer queue full)'
+        else:
+            status.level, status.message = DiagnosticStatus.OK, 'recording'
+        values = {'bag': str(w.bag.bag_dir), 'file': w.bag.files[-1]['path'],
+                  'topics': len(self.topic_ids), 'received': w.received,
+                  'written': w.written, 'dropped': w.dropped, 'lost_after_error': w.lost,
+                  'queue_depth': w.queue.qsize(), 'bytes': w.bag.bytes_written}
+        status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
+        msg = DiagnosticArray(status=[status])
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self.diagnostics_pub.publish(msg)
+
+
+def run(writer: QueuedBagWriter, topics, discovery_period_s) -> int:
+    """Spins the recorder until SIGINT/SIGTERM; closes the bag.  Returns the exit code."""
+    from rclpy.experimental import EventsExecutor
+    stop = threading.Event()
+    rclpy.init(signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
+    node = None
+    try:
+        node = Recorder(writer, topics, discovery_period_s)
+        executor = EventsExecutor()
+        executor.add_node(node)
+        print(f'strip-bag: recording to {writer.bag.bag_dir}', flush=True)
+        while not stop.is_set() and rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        try:
+            if node is not None:
+                node.destroy_node()
+            rclpy.try_shutdown()
+        finally:
+            ok = writer.close()
+    bag = writer.bag
+    print(f'strip-bag: {writer.written} messages in {bag.bag_dir} '
+          f'({len(bag.files)} file(s)); dropped {writer.dropped}', file=sys.stderr)
+    if not ok:
+        print(f'strip-bag: error: {writer.error}', file=sys.stderr)
+        return 1
+    return 0
+
+
+def bag_folder(output, name) -> Path:
+    """DIR/NAME, NAME defaulting to the local time YYYY-MM-DD_HH-MM-SS."""
+    return Path(output) / (name or time.strftime('%Y-%m-%d_%H-%M-%S'))
