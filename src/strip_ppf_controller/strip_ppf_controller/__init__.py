@@ -1,0 +1,1 @@
+"""PPF + flatness controller node: one channel per actuator pair (see docs/controller.md)."""

@@ -1,0 +1,415 @@
+"""ROS 2 node hosting decentralized PPF + flatness channels (paper section 3.3, eqs. 64-66).
+
+Each channel n reads only gap_n of /strip/gaps and drives only actuator_n; the mathematics
+is strip_model.control.ChannelController.  Interface, parameters and fault behaviour:
+docs/controller.md.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import (
+    FloatingPointRange,
+    IntegerRange,
+    ParameterDescriptor,
+    ParameterType,
+    SetParametersResult,
+)
+from rclpy.clock import Clock, ClockType
+from rclpy.event_handler import SubscriptionEventCallbacks
+from rclpy.exceptions import ParameterException
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from strip_model.control import ChannelController, ChannelSettings
+
+from strip_ros_common import qos, topics
+
+N_CHANNELS = topics.N_CHANNELS
+OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
+
+# name: (default, description, (low, high) or None, read_only)
+PARAMETERS = {
+    'channels': (list(range(1, N_CHANNELS + 1)),
+                 'channels hosted by this node, 1-5 (actuator_n reads gap_n)', None, True),
+    'channel': (0, 'host only this channel (1-5); 0 = use the channels parameter',
+                (0, N_CHANNELS), True),
+    'k_ppf': (2000.0, 'PPF gain K_PPF [N/m]: force per metre of filtered displacement '
+              '(eq. 51); the gain scheduler sets it', (0.0, 50000.0), False),
+    'filter_frequency_hz': (5.0, 'PPF filter frequency w_f / 2 pi [Hz] (eq. 23, 64-65)',
+                            (0.1, 200.0), False),
+    'filter_damping': (0.7, 'PPF filter damping ratio xi_f [-]', (0.01, 0.99), False),
+    'k_int': (10.0, 'integral flatness gain K_int [N/(m s)] (eq. 51, 66)', (0.0, 10000.0),
+              False),
+    'flatness_reference_m': ([0.0] * N_CHANNELS,
+                             'flatness reference w_ref per channel (index n-1) [m], '
+                             'displacement from the centre, each within +-0.010', None, False),
+    'force_limit_n': (180.0, 'actuator force limit [N]; commands saturate at +-limit',
+                      (0.0, 1000.0), False),
+    'nominal_gap_m': (0.015, 'gap of a centred strip [m]; w = nominal_gap - gap',
+                      (0.001, 0.1), False),
+    'gap_valid_min_m': (0.0, 'smallest plausible gap reading [m]', (0.0, 0.1), False),
+    'gap_valid_max_m': (0.030, 'largest plausible gap reading [m]', (0.0, 0.2), False),
+    'sample_period_s': (0.001, 'nominal scan time T [s]; 10 T without a good sample '
+                        'restarts the filter', (0.0001, 0.1), True),
+    'max_sample_age_s': (0.02, 'a sample whose stamp differs from the clock by more than '
+                         'this [s] is stale and rejected', (0.0005, 1.0), False),
+    'input_timeout_s': (0.1, 'no good sample for this long [s]: output zero, states reset, '
+                        'ERROR on /diagnostics', (0.001, 10.0), False),
+    'gain_transfer_time_s': (0.02, 'decay time [s] of the force offset left by a k_ppf '
+                             'change (bumpless transfer); 0 = plain switch', (0.0, 1.0),
+                             False),
+    'diagnostics_period_s': (1.0, 'period of /diagnostics [s]', (0.05, 60.0), True),
+}
+# ROS parameter -> ChannelSettings field (per-node values shared by the hosted channels)
+SETTINGS_FIELDS = {'k_ppf': 'k_ppf', 'filter_frequency_hz': 'filter_frequency_hz',
+                   'filter_damping': 'filter_damping', 'k_int': 'k_int',
+                   'force_limit_n': 'force_limit_n',
+                   'gain_transfer_time_s': 'gain_transfer_time_s'}
+
+
+def _descriptor(name, default, description, bounds, read_only) -> ParameterDescriptor:
+    d = ParameterDescriptor(name=name, description=description, read_only=read_only)
+    if isinstance(default, bool):
+        d.type = ParameterType.PARAMETER_BOOL
+    elif isinstance(default, int):
+        d.type = ParameterType.PARAMETER_INTEGER
+        if bounds:
+            d.integer_range = [IntegerRange(from_value=bounds[0], to_value=bounds[1], step=1)]
+    elif isinstance(default, float):
+        d.type = ParameterType.PARAMETER_DOUBLE
+        if bounds:
+            d.floating_point_range = [FloatingPointRange(from_value=bounds[0],
+                                                         to_value=bounds[1], step=0.0)]
+    elif isinstance(default, list) and default and isinstance(default[0], int):
+        d.type = ParameterType.PARAMETER_INTEGER_ARRAY
+    else:
+        d.type = ParameterType.PARAMETER_DOUBLE_ARRAY
+    return d
+
+
+def stamp_ns(stamp) -> int:
+    """builtin_interfaces/Time -> integer nanoseconds."""
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+class ChannelState:
+    """Bookkeeping of one hosted channel (counts, fault, last good sample)."""
+
+    def __init__(self, number: int, controller: ChannelController):
+        self.number = number
+        self.name = f'actuator_{number}'
+        self.gap_name = f'gap_{number}'
+        self.controller = controller
+        self.last_good_stamp_ns: int | None = None
+        self.last_good_wall = time.monotonic()
+        self.faulted = False
+        self.fault_reason = 'no gap sample received yet'
+        self.ever_good = False
+        self.displacement_m = math.nan
+        self.counts = dict(samples=0, bad_samples=0, stale_samples=0, time_resets=0,
+                           saturated_samples=0, deadline_missed=0)
+        self.reported = dict(self.counts)
+        self.level = WARN
+        self.last_problem = ''
+
+
+class PpfControllerNode(Node):
+    """Hosts the channels of `channels` (or the single `channel`); see docs/controller.md."""
+
+    def __init__(self, node_name: str = 'strip_ppf_controller', **kwargs):
+        super().__init__(node_name, **kwargs)
+        for name, (default, text, bounds, read_only) in PARAMETERS.items():
+            self.declare_parameter(name, default,
+                                   _descriptor(name, default, text, bounds, read_only))
+        numbers = self._hosted_channels()
+        values = {name: self.get_parameter(name).value for name in PARAMETERS}
+        problem = self._check(values)
+        if problem:
+            raise ValueError(problem)
+        self._values = values
+        self._period_s = values['sample_period_s']
+        self.channels = [ChannelState(n, ChannelController(self._settings(values, n)))
+                         for n in numbers]
+        self._gap_index_cache: tuple = ((), {})
+        self._last_stamp_ns: int | None = None
+        self._last_answer: JointState | None = None
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.add_post_set_parameters_callback(self._after_set_parameters)
+        self._command_pub = self.create_publisher(JointState, topics.FORCE_COMMAND,
+                                                  qos.control_stream())
+        self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
+                                               qos.events())
+        events = SubscriptionEventCallbacks(deadline=self._on_deadline_missed)
+        self._gap_sub = self.create_subscription(JointState, topics.GAPS, self._on_gaps,
+                                                 qos.control_stream(), event_callbacks=events)
+        watchdog_s = max(0.005, min(0.05, values['input_timeout_s'] / 4))
+        self._watchdog = self.create_timer(watchdog_s, self._check_inputs, clock=self._steady)
+        self._diag_timer = self.create_timer(values['diagnostics_period_s'],
+                                             self._publish_diagnostics, clock=self._steady)
+        self.get_logger().info(
+            f'PPF controller for channels {numbers}: k_ppf {values["k_ppf"]:g} N/m, '
+            f'filter {values["filter_frequency_hz"]:g} Hz / {values["filter_damping"]:g}, '
+            f'k_int {values["k_int"]:g} N/(m s), limit {values["force_limit_n"]:g} N')
+
+    # --- parameters --------------------------------------------------------------------
+    def _hosted_channels(self) -> list[int]:
+        single = self.get_parameter('channel').value
+        numbers = [single] if single else list(self.get_parameter('channels').value)
+        if not numbers or len(set(numbers)) != len(numbers) or \
+                any(not 1 <= n <= N_CHANNELS for n in numbers):
+            raise ValueError(f'channels must be distinct numbers 1-{N_CHANNELS}, got {numbers}')
+        return sorted(numbers)
+
+    @staticmethod
+    def _settings(values: dict, number: int) -> ChannelSettings:
+        fields = {field: float(values[name]) for name, field in SETTINGS_FIELDS.items()}
+        return ChannelSettings(w_ref_m=float(values['flatness_reference_m'][number - 1]),
+                               restart_interval_s=10 * values['sample_period_s'], **fields)
+
+    def _check(self, values: dict) -> str:
+        """Empty string when the parameter set is consistent, else the reason."""
+        ref = list(values['flatness_reference_m'])
+        if len(ref) != N_CHANNELS or any(not math.isfinite(v) or abs(v) > 0.010 for v in ref):
+            return (f'flatness_reference_m must be {N_CHANNELS} values within +-0.010 m, '
+                    f'got {ref}')
+        nyquist_hz = 0.45 / values['sample_period_s']
+        if values['filter_frequency_hz'] >= nyquist_hz:
+            return (f'filter_frequency_hz {values["filter_frequency_hz"]:g} Hz must be below '
+                    f'{nyquist_hz:g} Hz (0.45 / sample_period_s)')
+        if values['gap_valid_min_m'] >= values['gap_valid_max_m']:
+            return 'gap_valid_min_m must be below gap_valid_max_m'
+        if not values['gap_valid_min_m'] < values['nominal_gap_m'] < values['gap_valid_max_m']:
+            return 'nominal_gap_m must lie inside [gap_valid_min_m, gap_valid_max_m]'
+        try:
+            for n in range(1, N_CHANNELS + 1):
+                self._settings(values, n)
+        except ValueError as exc:
+            return str(exc)
+        return ''
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        values = dict(self._values)
+        for p in params:
+            if p.name in values:
+                values[p.name] = p.value
+        reason = self._check(values)
+        return SetParametersResult(successful=not reason, reason=reason)
+
+    def _after_set_parameters(self, params) -> None:
+        for p in params:
+            if p.name in self._values:
+                self._values[p.name] = p.value
+        for ch in self.channels:
+            new = self._settings(self._values, ch.number)
+            changes = {f: getattr(new, f) for f in ('k_ppf', 'filter_frequency_hz',
+                                                    'filter_damping', 'k_int', 'w_ref_m',
+                                                    'force_limit_n', 'gain_transfer_time_s')
+                       if getattr(new, f) != getattr(ch.controller.settings, f)}
+            if changes:
+                ch.controller.configure(**changes)
+        names = ', '.join(f'{p.name}={p.value}' for p in params)
+        self.get_logger().info(f'parameters changed: {names}')
+
+    # --- control path ------------------------------------------------------------------
+    def _gap_index(self, names) -> dict:
+        key, index = self._gap_index_cache
+        names = tuple(names)
+        if names != key:
+            index = {name: i for i, name in enumerate(names)}
+            self._gap_index_cache = (names, index)
+        return index
+
+    def _on_gaps(self, msg: JointState) -> None:
+        """Answer one gap sample with one force command carrying the same stamp."""
+        stamp = stamp_ns(msg.header.stamp)
+        if self._last_stamp_ns is not None and stamp == self._last_stamp_ns \
+                and self._last_answer is not None:
+            self._command_pub.publish(self._last_answer)  # duplicate: same answer, no step
+            return
+        if self._last_stamp_ns is not None and stamp < self._last_stamp_ns:
+            self._time_jumped_back(stamp)
+        self._last_stamp_ns = stamp
+        age_s = (self.get_clock().now().nanoseconds - stamp) * 1e-9
+        stale = abs(age_s) > self._values['max_sample_age_s']
+        index = self._gap_index(msg.name)
+        lo, hi = self._values['gap_valid_min_m'], self._values['gap_valid_max_m']
+        nominal = self._values['nominal_gap_m']
+        now_wall = time.monotonic()
+        efforts = []
+        recovered = False
+        for ch in self.channels:
+            ch.counts['samples'] += 1
+            i = index.get(ch.gap_name)
+            gap = msg.position[i] if i is not None and i < len(msg.position) else math.nan
+            if stale:
+                ch.counts['stale_samples'] += 1
+                ch.last_problem = f'stale sample: stamp {age_s * 1e3:.1f} ms from the clock'
+                efforts.append(0.0)
+                continue
+            if not (math.isfinite(gap) and lo <= gap <= hi):
+                ch.counts['bad_samples'] += 1
+                ch.last_problem = (f'rejected gap {gap!r} m (missing, non-finite or outside '
+                                   f'[{lo:g}, {hi:g}] m)')
+                efforts.append(0.0)
+                continue
+            if ch.faulted:
+                ch.controller.reset()
+                ch.last_good_stamp_ns = None
+                ch.faulted = False
+                recovered = True
+                self.get_logger().info(f'channel {ch.number}: good gap data, controlling '
+                                       '(from zero states)')
+            dt = self._period_s if ch.last_good_stamp_ns is None else \
+                (stamp - ch.last_good_stamp_ns) * 1e-9
+            w = nominal - gap
+            force = ch.controller.step(w, dt)
+            ch.displacement_m = w
+            ch.last_good_stamp_ns = stamp
+            ch.last_good_wall = now_wall
+            ch.ever_good = True
+            if ch.controller.saturated:
+                ch.counts['saturated_samples'] += 1
+            efforts.append(force)
+        self._last_answer = self._publish_command(msg.header.stamp, efforts)
+        if recovered:
+            self._publish_diagnostics()
+
+    def _publish_command(self, stamp, efforts) -> JointState:
+        out = JointState()
+        out.header.stamp = stamp
+        out.name = [ch.name for ch in self.channels]
+        out.effort = [f if math.isfinite(f) else 0.0 for f in efforts]
+        self._command_pub.publish(out)
+        return out
+
+    def _time_jumped_back(self, stamp: int) -> None:
+        back_s = (self._last_stamp_ns - stamp) * 1e-9
+        self.get_logger().warn(f'sample time jumped back by {back_s:.6f} s (replay or '
+                               'simulation reset): filter and integrator states reset')
+        for ch in self.channels:
+            ch.controller.reset()
+            ch.last_good_stamp_ns = None
+            ch.counts['time_resets'] += 1
+            ch.last_problem = f'time jumped back by {back_s:.6f} s: states reset'
+        self._last_answer = None
+
+    # --- input supervision --------------------------------------------------------------
+    def _on_deadline_missed(self, status) -> None:
+        for ch in self.channels:
+            ch.counts['deadline_missed'] += 1
+        self._fault_all(f'no gap sample within the DDS deadline of {topics.GAPS}')
+
+    def _check_inputs(self) -> None:
+        now = time.monotonic()
+        timeout = self._values['input_timeout_s']
+        dead = [ch for ch in self.channels
+                if not ch.faulted and now - ch.last_good_wall > timeout]
+        if dead:
+            self._fault(dead, f'input timeout: no good gap sample for more than {timeout:g} s')
+
+    def _fault_all(self, reason: str) -> None:
+        self._fault([ch for ch in self.channels if not ch.faulted], reason)
+
+    def _fault(self, chans, reason: str) -> None:
+        if not chans:
+            return
+        had_force = any(ch.controller.force_n != 0.0 for ch in chans)
+        for ch in chans:
+            ch.faulted = True
+            ch.fault_reason = reason if ch.ever_good else \
+                f'waiting for gap samples on {topics.GAPS}'
+            ch.controller.reset()
+        lost = [ch.number for ch in chans if ch.ever_good]
+        waiting = [ch.number for ch in chans if not ch.ever_good]
+        if lost:
+            self.get_logger().error(f'channels {lost}: {reason}; output zero')
+        if waiting:
+            self.get_logger().info(f'channels {waiting}: waiting for gap samples on '
+                                   f'{topics.GAPS}; output zero')
+        if had_force:  # tell the plant at once instead of leaving the last force applied
+            out = JointState()
+            out.header.stamp = self.get_clock().now().to_msg()
+            out.name = [ch.name for ch in chans]
+            out.effort = [0.0] * len(chans)
+            self._command_pub.publish(out)
+        self._publish_diagnostics()
+
+    # --- diagnostics --------------------------------------------------------------------
+    def _level(self, ch: ChannelState):
+        if ch.faulted and ch.ever_good:
+            return ERROR
+        if not ch.ever_good:
+            return WARN
+        changed = any(ch.counts[k] != ch.reported[k] for k in
+                      ('bad_samples', 'stale_samples', 'time_resets', 'saturated_samples',
+                       'deadline_missed'))
+        return WARN if changed or not ch.ever_good else OK
+
+    def _publish_diagnostics(self) -> None:
+        arr = DiagnosticArray()
+        arr.header.stamp = self.get_clock().now().to_msg()
+        now = time.monotonic()
+        for ch in self.channels:
+            level = self._level(ch)
+            ctrl = ch.controller
+            s = ctrl.settings
+            if ch.faulted:
+                message = ch.fault_reason + '; output zero'
+            elif level == WARN:
+                message = ch.last_problem or ('no gap sample received yet' if not ch.ever_good
+                                              else 'output saturated')
+                if ch.counts['saturated_samples'] != ch.reported['saturated_samples'] and \
+                        ch.counts['bad_samples'] == ch.reported['bad_samples'] and \
+                        ch.counts['stale_samples'] == ch.reported['stale_samples']:
+                    message = f'output saturated at +-{s.force_limit_n:g} N'
+            else:
+                message = 'controlling'
+            values = dict(k_ppf=s.k_ppf, filter_frequency_hz=s.filter_frequency_hz,
+                          filter_damping=s.filter_damping, k_int=s.k_int, w_ref_m=s.w_ref_m,
+                          force_n=ctrl.force_n, integrator_n=ctrl.integrator_n,
+                          displacement_m=ch.displacement_m,
+                          seconds_since_good_sample=round(now - ch.last_good_wall, 3),
+                          **ch.counts)
+            arr.status.append(DiagnosticStatus(
+                level=level, name=f'{self.get_name()}: channel {ch.number}',
+                hardware_id=ch.name, message=message,
+                values=[KeyValue(key=k, value=str(v)) for k, v in values.items()]))
+            ch.level = level
+            ch.reported = dict(ch.counts)
+            if level != WARN:
+                ch.last_problem = ''
+        self._diag_pub.publish(arr)
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = PpfControllerNode()
+        executor = EventsExecutor()
+        executor.add_node(node)
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (ValueError, ParameterException) as exc:  # bad configuration: one line, exit 2
+        print(f'strip_ppf_controller: {exc}', file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())
