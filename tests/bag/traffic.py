@@ -22,7 +22,7 @@ TENSION_N = 600 * 9.80665
 
 
 def publish_traffic(node, duration_s: float, rate_hz: float = 1000.0, wait_s: float = 0.0):
-    """Publishes for duration_s at rate_hz; returns {topic: count} and first sample values."""
+    """Publishes for duration_s at rate_hz once subscribers match; returns {topic: count}."""
     gaps = node.create_publisher(JointState, topics.GAPS, qos.control_stream())
     force = node.create_publisher(JointState, topics.FORCE_COMMAND, qos.control_stream())
     truth = node.create_publisher(JointState, topics.DISPLACEMENT_TRUE, qos.control_stream())
@@ -32,8 +32,16 @@ def publish_traffic(node, duration_s: float, rate_hz: float = 1000.0, wait_s: fl
               topics.TENSION: 0, topics.DIAGNOSTICS: 0}
     tension.publish(Float64(data=TENSION_N))
     counts[topics.TENSION] += 1
+    # wait (at most wait_s) until a subscriber (the recorder) matches every publisher
     deadline = time.monotonic() + wait_s
+    pubs = (gaps, force, truth, tension, diag)
     while time.monotonic() < deadline:
+        if all(p.get_subscription_count() > 0 for p in pubs):
+            break
+        time.sleep(0.01)
+    # the publisher side sees the match a little before the subscriber side completes it
+    settle = time.monotonic() + 0.5
+    while time.monotonic() < settle:
         time.sleep(0.01)
     dt = 1.0 / rate_hz
     t0 = time.monotonic()

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 
 from strip_bag.bagreader import (
     Bag,
+    BagError,
     FileContents,
     ScanReport,
     describe_damage,
@@ -91,6 +92,9 @@ def bag_info(path) -> BagInfo:
         for channel in contents.channels.values():
             schema = contents.schemas.get(channel.schema_id)
             info.topics.setdefault(channel.topic, TopicStats(schema.name if schema else '?'))
+        if not contents.channels and report.problems and 'MCAP magic' in report.problems[0]:
+            raise BagError(f'{file} is not an MCAP recording (no MCAP magic bytes, '
+                           'no readable record)')
         info.chunks += report.chunks
         info.compression |= report.compression
         info.attachments += [a.name for a in contents.attachments]

@@ -22,10 +22,29 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from strip_bag import msgdefs
 from strip_bag.bagwriter import INFINITE_DURATION, QueuedBagWriter
+from strip_ros_common import qos as graph_qos
+from strip_ros_common import topics as graph_topics
 
 ALWAYS = ('/diagnostics', '/rosout', '/parameter_events', '/clock')
 SUBSCRIPTION_DEPTH = 1000
 """Deep enough to ride out a writer-thread or GIL stall of a second at 1 kHz."""
+
+
+def known_topics() -> dict:
+    """Project topics of known type, subscribed at start (no discovery delay).
+
+    Maps name -> (type, QoS their publishers offer per strip_ros_common.qos).  The
+    subscription QoS follows from that QoS the same way as for a discovered topic.
+    """
+    joint, stream = 'sensor_msgs/msg/JointState', graph_qos.control_stream()
+    return {graph_topics.GAPS: (joint, stream),
+            graph_topics.FORCE_COMMAND: (joint, stream),
+            graph_topics.FORCE_APPLIED: (joint, stream),
+            graph_topics.DISPLACEMENT_TRUE: (joint, stream),
+            graph_topics.TENSION: ('std_msgs/msg/Float64', graph_qos.latched()),
+            graph_topics.COIL: ('std_msgs/msg/Float64MultiArray', graph_qos.latched()),
+            graph_topics.DIAGNOSTICS: ('diagnostic_msgs/msg/DiagnosticArray',
+                                       graph_qos.events())}
 
 
 def message_class(type_name: str):
@@ -73,47 +92,54 @@ class Recorder(Node):
         super().__init__('strip_bag_recorder', **kwargs)
         self.writer = writer
         self.wanted = set(topics) if topics else None
-        self.topic_ids: dict[str, int] = {}
-        self.skipped: dict[str, str] = {}
+        self.topic_ids: dict[tuple, int] = {}
+        self.skipped: dict[tuple, str] = {}
         self._raw_subscriptions = []
         self._reported_error = False
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_timer(discovery_period_s, self.discover)
         self.create_timer(1.0, self.publish_diagnostics)
+        for name, (type_name, offered) in known_topics().items():
+            if self.wanted is None or name in self.wanted:
+                self.subscribe(name, type_name, [offered])
         self.discover()
 
     def discover(self):
         """Subscribes to every new (wanted) topic of a known message type."""
         for name, types in self.get_topic_names_and_types():
-            if name in self.topic_ids or name in self.skipped:
-                continue
             if self.wanted is not None and name not in self.wanted:
                 continue
-            infos = self.get_publishers_info_by_topic(name)
-            if not infos and name not in ALWAYS:
-                continue  # only subscribers so far: wait for a publisher to learn its QoS
-            type_name = types[0]
-            try:
-                cls = message_class(type_name)
-                topic_id = self.writer.call(self.writer.bag.add_topic, name, type_name,
-                                            [qos_to_dict(i.qos_profile) for i in infos])
-            except (ImportError, AttributeError, msgdefs.MessageDefinitionError) as exc:
-                self.skipped[name] = str(exc)
-                self.get_logger().warning(f'not recording {name} ({type_name}): {exc}')
-                continue
-            except OSError as exc:
-                self.skipped[name] = str(exc)
-                self.get_logger().error(f'cannot add {name} to the bag: {exc}')
-                continue
-            if len(types) > 1:
-                self.get_logger().warning(f'{name} has several types {types}; '
-                                          f'recording {type_name}')
-            self.topic_ids[name] = topic_id
-            put = self.writer.put
-            self._raw_subscriptions.append(self.create_subscription(
-                cls, name, lambda data, tid=topic_id: put(tid, data, time.time_ns()),
-                subscription_qos([i.qos_profile for i in infos]), raw=True))
-            self.get_logger().info(f'recording {name} [{type_name}]')
+            for type_name in types:
+                key = (name, type_name)
+                if key in self.topic_ids or key in self.skipped:
+                    continue
+                infos = [i for i in self.get_publishers_info_by_topic(name)
+                         if i.topic_type == type_name]
+                if not infos and name not in ALWAYS:
+                    continue  # only subscribers so far: wait for a publisher to learn its QoS
+                self.subscribe(name, type_name, [i.qos_profile for i in infos])
+
+    def subscribe(self, name, type_name, offered_qos):
+        """A raw subscription feeding the writer queue; a bag channel for it."""
+        key = (name, type_name)
+        try:
+            cls = message_class(type_name)
+            topic_id = self.writer.call(self.writer.bag.add_topic, name, type_name,
+                                        [qos_to_dict(q) for q in offered_qos])
+        except (ImportError, AttributeError, msgdefs.MessageDefinitionError) as exc:
+            self.skipped[key] = str(exc)
+            self.get_logger().warning(f'not recording {name} ({type_name}): {exc}')
+            return
+        except OSError as exc:
+            self.skipped[key] = str(exc)
+            self.get_logger().error(f'cannot add {name} to the bag: {exc}')
+            return
+        self.topic_ids[key] = topic_id
+        put = self.writer.put
+        self._raw_subscriptions.append(self.create_subscription(
+            cls, name, lambda data, tid=topic_id: put(tid, data, time.time_ns()),
+            subscription_qos(offered_qos), raw=True))
+        self.get_logger().info(f'recording {name} [{type_name}]')
 
     def publish_diagnostics(self):
         w = self.writer
