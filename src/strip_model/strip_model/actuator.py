@@ -95,7 +95,7 @@ class IdealForceSource:
 
     def force(self, command_n: np.ndarray, displacement_m: np.ndarray) -> np.ndarray:
         """Applied force [N] for commands [N] (the displacement does not matter)."""
-        return np.clip(command_n, -self.force_limit_n, self.force_limit_n)
+        return np.minimum(np.maximum(command_n, -self.force_limit_n), self.force_limit_n)
 
 
 @dataclass(frozen=True)

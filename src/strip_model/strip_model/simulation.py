@@ -1,0 +1,478 @@
+"""ROS-free simulation of the stabilized strip: plant, actuators, sensors, disturbances.
+
+One :class:`StripSimulation` advances the reduced strip model (krylov.reduce with a list
+of tensions, one basis for the whole tension range) at the sample period (default 1 ms)
+in ``substeps`` exact zero-order-hold steps.  Per sample:
+
+* force commands are held (ZOH) from the latest command per channel; a command older
+  than ``command_timeout_s`` (simulated time) counts as zero force and is reported;
+* the actuator model ('ideal' force source, or the biased electromagnet pair whose force
+  depends on the true gap, see actuator.py) turns commands into forces, saturated;
+* the disturbances (eccentricity sinusoid, air-knife noise, crossbow; disturbance.py)
+  enter as extra inputs of the reduced model, sampled at the middle of each substep;
+* the sensors read gap = nominal gap - displacement + offset + noise, clipped to the
+  laser's range 0..2 g0 (the gap to the +z magnet);
+* a strip that comes within ``contact_gap_m`` of a magnet latches a contact fault: the
+  strip sticks to the magnet (state frozen) until :meth:`reset`.
+
+The tension changes the dynamics continuously: the discrete matrices are exact on a
+geometric grid of tensions (spacing ``tension_grid_rtol``) and interpolated linearly
+between grid points; the state is kept across a change (no jump).  Time is k * dt,
+never read from a clock.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import disturbance as dist
+from .actuator import ACTUATOR_MODELS, make_actuator
+from .fem import build_fe_model
+from .krylov import DEFAULT_BETA, ReducedStripModel, reduce
+from .params import StripParameters, kgf_to_n, validate_tension
+from .plant import zoh_discretize
+
+EXTRA_INPUTS = ('eccentricity', 'air_knife', 'crossbow')
+
+
+def _default_entry_x():
+    return tuple(float(x) for x in np.linspace(0.0, 1.2, 13))
+
+
+@dataclass(frozen=True)
+class PlantConfig:
+    """Structural settings of the simulated plant (fixed for a run).  SI units."""
+
+    strip: StripParameters = field(default_factory=StripParameters)
+    sample_period_s: float = 1e-3
+    substeps: int = 2
+    tension_min_n: float = kgf_to_n(400.0)
+    tension_max_n: float = kgf_to_n(1500.0)
+    krylov_q: int = 16
+    expansion_tensions: int = 3
+    tension_grid_rtol: float = 0.02
+    rayleigh_beta: float = DEFAULT_BETA
+    nominal_gap_m: float = 0.015
+    contact_gap_m: float = 0.0005
+    actuator_model: str = 'ideal'
+    force_limit_n: float = 180.0
+    bias_current_a: float = 0.65
+    max_current_a: float = 6.0
+    max_force_n: float = 180.0
+    eccentricity_x_m: tuple = field(default_factory=_default_entry_x)
+    eccentricity_y_m: float = 0.2
+    air_knife_band_m: tuple = (0.05, 0.15)
+    crossbow_shape: str = 'parabolic'
+    crossbow_reference_tension_n: float = kgf_to_n(600.0)
+    seed: int = 0
+
+    def __post_init__(self):
+        def positive(name):
+            v = getattr(self, name)
+            if not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+                raise ValueError(f'{name} must be a positive finite number, got {v!r}')
+        for name in ('sample_period_s', 'tension_min_n', 'tension_max_n', 'tension_grid_rtol',
+                     'nominal_gap_m', 'contact_gap_m', 'force_limit_n'):
+            positive(name)
+        if not isinstance(self.substeps, int) or not 1 <= self.substeps <= 100:
+            raise ValueError(f'substeps must be an integer 1..100, got {self.substeps!r}')
+        if self.tension_min_n >= self.tension_max_n:
+            raise ValueError(f'tension_min_n={self.tension_min_n} must be below '
+                             f'tension_max_n={self.tension_max_n}')
+        if self.contact_gap_m >= self.nominal_gap_m:
+            raise ValueError('contact_gap_m must be smaller than nominal_gap_m')
+        if self.actuator_model not in ACTUATOR_MODELS:
+            raise ValueError(f'actuator_model must be one of {ACTUATOR_MODELS}, '
+                             f'got {self.actuator_model!r}')
+        if self.crossbow_shape not in dist.CROSSBOW_SHAPES:
+            raise ValueError(f'crossbow_shape must be one of {dist.CROSSBOW_SHAPES}, '
+                             f'got {self.crossbow_shape!r}')
+        validate_tension(self.crossbow_reference_tension_n)
+
+    @property
+    def internal_step_s(self) -> float:
+        return self.sample_period_s / self.substeps
+
+
+@dataclass
+class RuntimeSettings:
+    """Settings that may change while running (each validated by :meth:`validated`)."""
+
+    eccentricity_enabled: bool = True
+    eccentricity_amplitude_n: float = 1.0
+    eccentricity_frequency_hz: float = 5.0
+    eccentricity_phase_rad: float = 0.0
+    air_knife_enabled: bool = False
+    air_knife_rms_n: float = 0.5
+    air_knife_band_hz: tuple = (1.0, 30.0)
+    crossbow_enabled: bool = False
+    crossbow_depth_m: float = 1e-3
+    sensor_noise_m: float = 2e-6
+    sensor_offset_m: tuple = (0.0, 0.0, 0.0, 0.0, 0.0)
+    command_timeout_s: float = 0.01
+
+    RANGES = {
+        'eccentricity_amplitude_n': (0.0, 200.0),
+        'eccentricity_frequency_hz': (0.01, 200.0),
+        'eccentricity_phase_rad': (-2 * math.pi, 2 * math.pi),
+        'air_knife_rms_n': (0.0, 100.0),
+        'crossbow_depth_m': (-0.01, 0.01),
+        'sensor_noise_m': (0.0, 1e-3),
+        'command_timeout_s': (1e-4, 10.0),
+    }
+
+    def validated(self, **changes) -> 'RuntimeSettings':
+        """A copy with ``changes`` applied; ValueError naming the first bad value."""
+        import dataclasses
+        for name, value in changes.items():
+            if name not in self.__dataclass_fields__:
+                raise ValueError(f'unknown plant setting {name!r}')
+            if name in self.RANGES:
+                lo, hi = self.RANGES[name]
+                if isinstance(value, bool) or not _finite(value) or not lo <= value <= hi:
+                    raise ValueError(f'{name} must be in [{lo:g}, {hi:g}], got {value!r}')
+            elif name.endswith('_enabled'):
+                if not isinstance(value, bool):
+                    raise ValueError(f'{name} must be true or false, got {value!r}')
+            elif name == 'air_knife_band_hz':
+                lo, hi = (tuple(value) + (None, None))[:2]
+                if not (_finite(lo) and _finite(hi) and 0 < lo < hi <= 200.0):
+                    raise ValueError(f'air_knife_band_hz must be [low, high] with '
+                                     f'0 < low < high <= 200 Hz, got {value!r}')
+                value = (float(lo), float(hi))
+            elif name == 'sensor_offset_m':
+                value = tuple(value)
+                if len(value) != 5 or not all(_finite(v) and abs(v) <= 0.01 for v in value):
+                    raise ValueError('sensor_offset_m must be 5 finite values within '
+                                     f'+-0.01 m, got {value!r}')
+                value = tuple(float(v) for v in value)
+            changes[name] = value
+        return dataclasses.replace(self, **changes)
+
+
+def _finite(value) -> bool:
+    try:
+        return math.isfinite(float(value))
+    except (TypeError, ValueError):
+        return False
+
+
+class BlockPlant:
+    """Reduced strip (eq. 17) stepped block by block with exact ZOH matrices.
+
+    The block-diagonal structure of the per-input reduction is kept: block j has the
+    state [z_j; z_j'] (padded to the largest block) and input u_j, so a step is one
+    batched matrix-vector product.  (Ad, Bd) are exact at grid tensions and linearly
+    interpolated between them.  Inputs [N] in ``reduced.input_names`` order; outputs
+    are displacements at the sensors [m].
+    """
+
+    def __init__(self, reduced: ReducedStripModel, tension_n: float, dt: float,
+                 tension_min_n: float, tension_max_n: float, grid_rtol: float = 0.02):
+        self.reduced = reduced
+        self.dt = float(dt)
+        self.n_blocks = reduced.n_inputs
+        self.q_max = max(reduced.block_sizes)
+        n_grid = int(math.ceil(math.log(tension_max_n / tension_min_n)
+                               / math.log1p(grid_rtol))) + 1
+        self.grid_n = np.geomspace(tension_min_n, tension_max_n, max(n_grid, 2))
+        self._cache: dict[int, tuple] = {}
+        qm = self.q_max
+        n_out = reduced.n_outputs
+        c_disp = np.zeros((n_out, self.n_blocks, 2 * qm))
+        c_vel = np.zeros((n_out, self.n_blocks, 2 * qm))
+        for j, c in enumerate(reduced.outputs):
+            c_disp[:, j, :c.shape[1]] = c
+            c_vel[:, j, qm:qm + c.shape[1]] = c
+        self.c_disp = c_disp.reshape(n_out, -1)  # acts on the flattened state
+        self.c_vel = c_vel.reshape(n_out, -1)
+        self.state = np.zeros((self.n_blocks, 2 * qm))
+        self.tension_n = None
+        self.set_tension(tension_n)
+
+    @property
+    def tension_range_n(self) -> tuple[float, float]:
+        return float(self.grid_n[0]), float(self.grid_n[-1])
+
+    def _grid_matrices(self, i: int):
+        if i not in self._cache:
+            t = float(self.grid_n[i])
+            qm, nb = self.q_max, self.n_blocks
+            ad = np.zeros((nb, 2 * qm, 2 * qm))
+            bd = np.zeros((nb, 2 * qm))
+            r = self.reduced
+            for j in range(nb):
+                q = r.block_sizes[j]
+                m, k = r.masses[j], r.stiffness(j, t)
+                d = r.rayleigh_alpha * m + r.rayleigh_beta * k
+                minv_k, minv_d = np.linalg.solve(m, k), np.linalg.solve(m, d)
+                a = np.block([[np.zeros((q, q)), np.eye(q)], [-minv_k, -minv_d]])
+                b = np.concatenate([np.zeros(q), np.linalg.solve(m, r.inputs[j])])[:, None]
+                a_d, b_d = zoh_discretize(a, b, self.dt)
+                idx = np.r_[0:q, qm:qm + q]
+                ad[j][np.ix_(idx, idx)] = a_d
+                bd[j, idx] = b_d[:, 0]
+            self._cache[i] = (ad, bd)
+        return self._cache[i]
+
+    def precompute(self) -> None:
+        """Compute the matrices of every grid tension now (avoids stalls in a ramp)."""
+        for i in range(self.grid_n.size):
+            self._grid_matrices(i)
+
+    def set_tension(self, tension_n: float) -> float:
+        """Follow tension T [N] (clamped to the modelled range); the state is kept."""
+        t = min(max(validate_tension(tension_n), self.grid_n[0]), self.grid_n[-1])
+        if t == self.tension_n:
+            return t
+        i = int(np.clip(np.searchsorted(self.grid_n, t) - 1, 0, self.grid_n.size - 2))
+        w = (t - self.grid_n[i]) / (self.grid_n[i + 1] - self.grid_n[i])
+        (a0, b0), (a1, b1) = self._grid_matrices(i), self._grid_matrices(i + 1)
+        if w <= 1e-12:
+            self.ad, self.bd = a0, b0
+        elif w >= 1 - 1e-12:
+            self.ad, self.bd = a1, b1
+        else:
+            self.ad, self.bd = (1 - w) * a0 + w * a1, (1 - w) * b0 + w * b1
+        self.tension_n = t
+        return t
+
+    def step(self, u: np.ndarray) -> None:
+        """Advance dt with the inputs u [N] held (one per block)."""
+        self.state = np.matmul(self.ad, self.state[:, :, None])[:, :, 0] + self.bd * u[:, None]
+
+    def output(self) -> np.ndarray:
+        """Displacements at the sensors [m], + towards the +z magnet."""
+        return self.c_disp @ self.state.ravel()
+
+    def velocity(self) -> np.ndarray:
+        return self.c_vel @ self.state.ravel()
+
+    def freeze(self) -> None:
+        """Zero all velocities (the strip held against a magnet)."""
+        self.state[:, self.q_max:] = 0.0
+
+    def reset(self) -> None:
+        self.state[:] = 0.0
+
+
+@dataclass
+class Sample:
+    """One published sample: time [s], gaps [m], true z [m] and z' [m/s], forces [N]."""
+
+    time_s: float
+    gaps_m: np.ndarray
+    displacement_m: np.ndarray
+    velocity_m_s: np.ndarray
+    force_applied_n: np.ndarray
+    timed_out: np.ndarray
+    contact: bool
+
+
+class VibrationMonitor:
+    """Running mean and RMS about the mean over the last ``window`` samples, per channel."""
+
+    def __init__(self, n: int, window: int):
+        self.buf = np.zeros((window, n))
+        self.window = window
+        self.count = 0
+
+    def add(self, values: np.ndarray) -> None:
+        self.buf[self.count % self.window] = values
+        self.count += 1
+
+    def _filled(self) -> np.ndarray:
+        return self.buf[:min(self.count, self.window)]
+
+    def mean(self) -> np.ndarray:
+        return self._filled().mean(axis=0) if self.count else np.zeros(self.buf.shape[1])
+
+    def rms(self) -> np.ndarray:
+        """RMS of the vibration (value minus its window mean) per channel."""
+        if not self.count:
+            return np.zeros(self.buf.shape[1])
+        b = self._filled()
+        return b.std(axis=0)
+
+
+class StripSimulation:
+    """The strip, its five actuators and sensors and the disturbances (module docstring)."""
+
+    def __init__(self, config: PlantConfig = PlantConfig(), initial_tension_n: float = None,
+                 settings: RuntimeSettings | None = None,
+                 reduced: ReducedStripModel | None = None):
+        """Build the plant; ``reduced`` may pass a model already reduced for the same strip,
+        entry points and tension range (another StripSimulation's ``reduced``)."""
+        self.config = c = config
+        self.settings = settings or RuntimeSettings()
+        self.model = build_fe_model(c.strip)
+        loads = {
+            'eccentricity': dist.point_load_vector(self.model, c.eccentricity_x_m,
+                                                   c.eccentricity_y_m),
+            'air_knife': dist.band_load_vector(self.model, *c.air_knife_band_m),
+            'crossbow': dist.crossbow_load_vector(self.model, c.crossbow_shape),
+        }
+        tensions = np.geomspace(c.tension_min_n, c.tension_max_n, max(c.expansion_tensions, 1))
+        if reduced is None:
+            reduced = reduce(self.model, list(tensions), q=c.krylov_q, extra_inputs=loads,
+                             rayleigh_beta=c.rayleigh_beta)
+        elif reduced.input_names[-3:] != EXTRA_INPUTS:
+            raise ValueError(f'reduced model inputs {reduced.input_names} lack {EXTRA_INPUTS}')
+        self.reduced = reduced
+        self.n_act = c.strip.n_actuators
+        t0 = c.crossbow_reference_tension_n if initial_tension_n is None else initial_tension_n
+        self.plant = BlockPlant(self.reduced, t0, c.internal_step_s, c.tension_min_n,
+                                c.tension_max_n, c.tension_grid_rtol)
+        # crossbow load scale per metre of bow depth at the reference tension
+        self._crossbow_per_m = 1.0 / dist.crossbow_depth_per_unit(
+            self.model, loads['crossbow'], c.crossbow_reference_tension_n)
+        self.actuator = make_actuator(c.actuator_model, c.force_limit_n,
+                                      **({} if c.actuator_model == 'ideal' else dict(
+                                          bias_current_a=c.bias_current_a,
+                                          nominal_gap_m=c.nominal_gap_m,
+                                          max_force_n=c.max_force_n,
+                                          max_current_a=c.max_current_a)))
+        self._rng = np.random.default_rng(c.seed)
+        self._air_knife = None
+        self._air_knife_band = None
+        self.step_index = 0
+        self.command_n = np.zeros(self.n_act)
+        self.command_time_s = np.full(self.n_act, -math.inf)
+        self.rejected_commands = 0
+        self.saturated_samples = 0
+        self.contact = None  # (time_s, channel 1-based, side '+z'/'-z') once latched
+        self.last_force_n = np.zeros(self.n_act)
+        self.monitor = VibrationMonitor(self.n_act, max(1, int(round(1.0 / c.sample_period_s))))
+
+    # -- time and tension -------------------------------------------------------
+    @property
+    def time_s(self) -> float:
+        return self.step_index * self.config.sample_period_s
+
+    @property
+    def tension_n(self) -> float:
+        return self.plant.tension_n
+
+    def set_tension(self, tension_n: float) -> float:
+        """Follow the line tension [N]; ValueError if not finite and positive.  Returns the
+        tension used (clamped to the modelled range)."""
+        return self.plant.set_tension(tension_n)
+
+    def update_settings(self, **changes) -> None:
+        """Change runtime settings (validated; nothing changes if one is bad)."""
+        self.settings = self.settings.validated(**changes)
+        if 'air_knife_band_hz' in changes:
+            self._air_knife = None
+
+    # -- commands ---------------------------------------------------------------
+    def set_command(self, channels, forces_n, now_s: float | None = None) -> int:
+        """Hold forces [N] for channels (1-based) from time now_s [s] (default: now).
+
+        Non-finite forces and unknown channels are rejected (counted, not applied);
+        returns how many channel values were accepted.
+        """
+        now = self.time_s if now_s is None else float(now_s)
+        accepted = 0
+        for ch, f in zip(channels, forces_n):
+            if not isinstance(ch, (int, np.integer)) or not 1 <= ch <= self.n_act \
+                    or not _finite(f):
+                self.rejected_commands += 1
+                continue
+            self.command_n[ch - 1] = float(f)
+            self.command_time_s[ch - 1] = now
+            accepted += 1
+        return accepted
+
+    def timed_out_channels(self) -> np.ndarray:
+        """Boolean per channel: no command within the timeout (counts as zero force)."""
+        return (self.time_s - self.command_time_s) > self.settings.command_timeout_s + 1e-12
+
+    # -- stepping ---------------------------------------------------------------
+    def _air_knife_source(self):
+        s = self.settings
+        if self._air_knife is None or self._air_knife_band != s.air_knife_band_hz:
+            self._air_knife = dist.BandLimitedNoise(1.0 / self.config.internal_step_s,
+                                                    *s.air_knife_band_hz,
+                                                    seed=self.config.seed + 1)
+            self._air_knife_band = s.air_knife_band_hz
+        return self._air_knife
+
+    def step(self) -> Sample:
+        """Advance one sample period and return the new sample."""
+        c, s = self.config, self.settings
+        t0 = self.time_s
+        timed_out = self.timed_out_channels()
+        command = np.where(timed_out, 0.0, self.command_n)
+        if np.any(np.abs(command) > c.force_limit_n):
+            self.saturated_samples += 1
+        h = c.internal_step_s
+        u = np.zeros(self.plant.n_blocks)
+        crossbow = s.crossbow_depth_m * self._crossbow_per_m if s.crossbow_enabled else 0.0
+        force_sum = np.zeros(self.n_act)
+        limit = c.nominal_gap_m - c.contact_gap_m
+        z = self.plant.output()
+        for i in range(c.substeps):
+            if self.contact is not None:
+                break
+            force = self.actuator.force(command, z)
+            force_sum += force
+            ts = t0 + (i + 0.5) * h
+            u[:self.n_act] = force
+            u[self.n_act] = (dist.sinusoid(ts, s.eccentricity_amplitude_n,
+                                           s.eccentricity_frequency_hz,
+                                           s.eccentricity_phase_rad)
+                             if s.eccentricity_enabled else 0.0)
+            u[self.n_act + 1] = (s.air_knife_rms_n * self._air_knife_source().next()
+                                 if s.air_knife_enabled else 0.0)
+            u[self.n_act + 2] = crossbow
+            self.plant.step(u)
+            z = self.plant.output()
+            if max(z.max(), -z.min()) >= limit:
+                ch = int(np.argmax(np.abs(z)))
+                self.contact = (t0 + (i + 1) * h, ch + 1, '+z' if z[ch] > 0 else '-z')
+                self.plant.freeze()
+        self.step_index += 1
+        self.last_force_n = (force_sum / c.substeps if self.contact is None
+                             else np.zeros(self.n_act))
+        if self.contact is not None:
+            z = np.clip(self.plant.output(), -c.nominal_gap_m, c.nominal_gap_m)
+        v = self.plant.velocity()
+        self.monitor.add(z)
+        return Sample(self.time_s, self.measure(z), z, v, self.last_force_n.copy(),
+                      timed_out, self.contact is not None)
+
+    def measure(self, z: np.ndarray) -> np.ndarray:
+        """Gap readings [m] to the +z magnets for true displacements z [m]."""
+        s, g0 = self.settings, self.config.nominal_gap_m
+        gaps = g0 - z + np.asarray(s.sensor_offset_m[:self.n_act])
+        if s.sensor_noise_m > 0:
+            gaps = gaps + s.sensor_noise_m * self._rng.standard_normal(self.n_act)
+        return np.minimum(np.maximum(gaps, 0.0), 2 * g0)
+
+    def current_sample(self) -> Sample:
+        """The present sample without stepping (e.g. the first one, at t = 0)."""
+        z = np.clip(self.plant.output(), -self.config.nominal_gap_m, self.config.nominal_gap_m)
+        return Sample(self.time_s, self.measure(z), z, self.plant.velocity(),
+                      self.last_force_n.copy(), self.timed_out_channels(),
+                      self.contact is not None)
+
+    def reset(self) -> None:
+        """Clear the contact latch and put the strip at rest, centred."""
+        self.plant.reset()
+        self.contact = None
+
+    # -- analysis ---------------------------------------------------------------
+    @property
+    def negative_stiffness_n_per_m(self) -> float:
+        return self.actuator.negative_stiffness_n_per_m
+
+    def k_crit(self, tension_n: float | None = None) -> tuple[float, float]:
+        """(K_crit of the ideal model, true K_crit = K_crit - k_neg) [N/m] at tension T."""
+        from .stability import k_crit_equal
+        t = self.tension_n if tension_n is None else tension_n
+        g = self.reduced.dc_gain(t)[:, :self.n_act]
+        k_ideal = k_crit_equal(0.5 * (g + g.T))
+        return k_ideal, k_ideal - self.negative_stiffness_n_per_m
