@@ -10,11 +10,13 @@ Signals (all on the sample-time axis of the gap stamps, see series.time_map):
 * force commands, tension, K_PPF (parameter events / params file / schedule), K_crit
   (plant status / schedule), faults and contact events (status level >= WARN).
 
-Phases: the scenario's own phases if the recording carries a scenario with timed phases;
-otherwise change points of the recorded data: control on/off (force commands above
-1 mN in a window), K_PPF changes (> 1 %), tension steps (> 2 %), and contact-fault onsets.
-Segments shorter than two windows are merged into the previous one, and the first window
-of a phase (the transient after a switch) is left out of its statistics.  Vibration
+Phases: change points of the recorded data: control on/off (force commands above 1 mN
+in a window), K_PPF changes (> 1 %), tension steps (> 2 %), and contact-fault onsets.  A
+scenario stored in the recording only names them (in order when the counts match, else
+by its cumulative durations), since its clock may be offset or scaled.
+Segments shorter than two windows are merged into the previous one, and the start
+of a phase (the transient after a switch: 1 s or one window, at most 30 % of the phase)
+is left out of its statistics and spectra.  Vibration
 reduction of a controlled phase = 1 - RMS / RMS of the open-loop reference phase
 (the latest earlier open-loop phase at the same tension, else any open-loop phase at that
 tension, else the first open-loop phase).
@@ -83,6 +85,7 @@ class Analysis:
     phases: list
     damage: str = ''
     scenario_phases: bool = False
+    window_s: float = 0.5
 
 
 def sliding_stats(t, w, window_s):
@@ -206,26 +209,20 @@ def detect_phases(a: Analysis, window_s, scenario=None):
     tension = _step_series(a.tension, tw)
     gain = _step_series(a.k_ppf, tw)
     faults = sorted(t for t, level, _, msg in a.events if level >= 2 and 'contact' in msg.lower())
-    if scenario:
-        starts = [(max(s, t_start), name) for name, s in scenario if s < t_end]
-        a.scenario_phases = True
-    else:
-        bounds = set()
-        bounds.update(tw[1:][np.diff(control.astype(int)) != 0])
-        bounds.update(_change_points(tw, tension, TENSION_STEP))
-        bounds.update(_change_points(tw, gain, GAIN_STEP))
-        bounds.update(f for f in faults[:1])
-        starts = [(t_start, '')] + [(float(b), '') for b in sorted(bounds)]
-        merged = []
-        for s, name in starts:
-            if merged and s - merged[-1][0] < 2 * window_s:
-                continue
-            merged.append((s, name))
-        starts = merged
+    bounds = set()
+    bounds.update(tw[1:][np.diff(control.astype(int)) != 0])
+    bounds.update(_change_points(tw, tension, TENSION_STEP))
+    bounds.update(_change_points(tw, gain, GAIN_STEP))
+    bounds.update(f for f in faults[:1])
+    starts = []
+    for b in [t_start] + sorted(float(b) for b in bounds):
+        if starts and b - starts[-1][0] < 2 * window_s:
+            continue
+        starts.append((b, ''))
     phases = []
     for i, (s, name) in enumerate(starts):
         e = starts[i + 1][0] if i + 1 < len(starts) else t_end
-        sel = (tw >= s + (window_s if e - s > 3 * window_s else 0)) & (tw <= e)
+        sel = (tw >= s + _settle_s(e - s, window_s)) & (tw <= e)
         if not sel.any():
             sel = (tw >= s) & (tw <= e)
         on = bool(np.mean(control[sel]) > 0.5) if sel.any() else False
@@ -239,11 +236,37 @@ def detect_phases(a: Analysis, window_s, scenario=None):
             ph.rms_m = np.sqrt(np.nanmean(a.rms[sel] ** 2, axis=0))
             ph.peak_m = np.nanmax(a.peak[sel], axis=0)
             ph.flatness_m = float(np.nanmean(a.flatness[sel]))
-        if not ph.name:
-            ph.name = _phase_name(ph)
+        ph.name = _phase_name(ph)
         phases.append(ph)
+    if scenario:
+        a.scenario_phases = True
+        _label_from_scenario(phases, scenario)
     _reductions(phases)
     return phases
+
+
+def _label_from_scenario(phases, scenario):
+    """Prefixes each detected phase with the scenario phase that covers most of it.
+
+    The scenario's times (cumulative durations from the first sample) only label the
+    phases: the boundaries stay those seen in the data, since a scenario's clock may be
+    offset or scaled (lockstep runs slower or faster than real time).
+    """
+    order = sorted(scenario, key=lambda x: x[1])
+    if len(order) == len(phases):
+        pairs = zip(phases, [name for name, _ in order])
+    else:
+        starts = [s for _, s in order]
+        pairs = [(p, order[max(0, np.searchsorted(starts, 0.5 * (p.start_s + p.end_s),
+                                                   side='right') - 1)][0]) for p in phases]
+    for p, name in pairs:
+        p.name = f'{name} ({p.name})'
+
+
+def _settle_s(duration_s, window_s):
+    """Start of a phase left out of its statistics (the transient after a switch) [s]:
+    1 s or one window, whichever is longer, but at most 30 % of the phase."""
+    return min(max(window_s, 1.0), 0.3 * duration_s)
 
 
 def _phase_name(ph):
@@ -354,6 +377,7 @@ def build_analysis(rec, window_s=0.5) -> Analysis:
                  sorted(tension), sorted(k_ppf), sorted(k_crit, key=lambda x: x[0]),
                  _transitions(events), [])
     a.damage = describe_damage(rec.reports)
+    a.window_s = window_s
     return a
 
 
@@ -548,16 +572,24 @@ def _plots(a, out):
     if ctrl_p:
         sets.append(('with control: ' + max(ctrl_p, key=lambda p: p.duration_s).name,
                      max(ctrl_p, key=lambda p: p.duration_s), 'tab:blue'))
+    f_max = min(50.0, 0.5 / a.dt)
+    shown = []
     for label, p, color in sets:
-        sel = (a.t >= p.start_s) & (a.t <= p.end_s)
+        sel = (a.t >= p.start_s + _settle_s(p.duration_s, a.window_s)) & (a.t <= p.end_s)
         f, psd = welch_psd(a.w[sel], a.dt)
         if f is None:
             continue
+        band = (f > 0) & (f <= f_max)
+        shown.append(psd[band])
         for j in range(N_CHANNELS):
-            axes[j].semilogy(f[1:], psd[1:, j], color=color, lw=0.9,
+            axes[j].semilogy(f[band], psd[band, j], color=color, lw=0.9,
                              label=label if j == 0 else None)
+    if shown:
+        top = max(float(np.nanmax(x)) for x in shown)
+        low = min(float(np.nanpercentile(x, 1)) for x in shown)
+        axes[0].set_ylim(max(low, top * 1e-8) * 0.5, top * 2)
     for j, ax in enumerate(axes):
-        ax.set_xlim(0, min(50.0, 0.5 / a.dt))
+        ax.set_xlim(0, f_max)
         ax.set_title(f'channel {j + 1}')
         ax.set_xlabel('frequency [Hz]')
         ax.grid(alpha=0.3, which='both')
@@ -626,9 +658,9 @@ def _write_report(a, bag, rec, out, plots, summary, window_s):
              f'- bag: `{bag.path}` ({", ".join(f.name for f in bag.files)})',
              f'- displacement from {a.source}, {len(a.t)} samples, '
              f'dt = {a.dt * 1e3:.3f} ms, {a.t[-1] - a.t[0]:.2f} s',
-             f'- sliding window {window_s:g} s; phases from '
-             + ('the scenario' if a.scenario_phases else 'change points of the data '
-                '(control on/off, K_PPF, tension, contact faults)'),
+             f'- sliding window {window_s:g} s; phases from change points of the data '
+             '(control on/off, K_PPF, tension, contact faults)'
+             + (', named after the scenario' if a.scenario_phases else ''),
              '- messages: ' + ', '.join(f'{t} {n}' for t, n in sorted(rec.counts.items()))]
     if rec.undecodable:
         lines.append('- not decoded: ' + ', '.join(f'{t} {n}' for t, n in
@@ -637,8 +669,9 @@ def _write_report(a, bag, rec, out, plots, summary, window_s):
         lines += ['', '**Damaged recording:** ' + a.damage.replace('\n', ' ')]
     lines += ['', '## Summary per phase', '', summary, '',
               'Vibration RMS: displacement minus its window mean, RMS over the settled part '
-              'of the phase (first window skipped), largest channel. Reduction: 1 - RMS/RMS '
-              'of the open-loop reference phase (mean square over channels).', '',
+              'of the phase (its first second, at most 30 %, skipped), largest channel. '
+              'Reduction: 1 - RMS/RMS of the open-loop reference phase (mean square over '
+              'channels).', '',
               '## Plots', '']
     for p in plots:
         lines += [f'![{p.stem}]({p.name})', '']
