@@ -55,3 +55,36 @@ def write_bag(folder, duration_s=2.0, rate_hz=200.0, chunk_every=20, **kwargs):
             bag.flush()
     bag.close()
     return {'/strip/gaps': n, '/strip/displacement_true': n, '/strip/tension': 1}
+
+
+def write_session_bag(folder, rate_hz=500.0, phase_s=4.0, open_amp_m=1e-3, ctrl_amp_m=2.5e-4,
+                      freq_hz=15.0):
+    """Two phases: open loop (force commands 0) then control (non-zero commands).
+
+    Truth displacement is a sinusoid of open_amp_m then ctrl_amp_m per channel, at freq_hz;
+    stamps are the sample times, log times 1 ms later.  Returns the switch time [s].
+    """
+    import numpy as np
+    bag = BagWriter(folder, chunk_interval_s=1e9)
+    truth = bag.add_topic('/strip/displacement_true', 'sensor_msgs/msg/JointState',
+                          [default_qos('best_effort', depth=2)])
+    force = bag.add_topic('/strip/force_command', 'sensor_msgs/msg/JointState',
+                          [default_qos('best_effort', depth=2)])
+    tension = bag.add_topic('/strip/tension', 'std_msgs/msg/Float64',
+                            [default_qos('reliable', 'transient_local', depth=1)])
+    gap_names = [f'gap_{i + 1}' for i in range(5)]
+    act_names = [f'actuator_{i + 1}' for i in range(5)]
+    bag.write(tension, T0_NS, float64(600 * 9.80665))
+    n = int(2 * phase_s * rate_hz)
+    for k in range(n):
+        t = k / rate_hz
+        stamp = T0_NS + int(round(t * 1e9))
+        amp = open_amp_m if t < phase_s else ctrl_amp_m
+        z = amp * np.sin(2 * np.pi * freq_hz * t + np.arange(5))
+        bag.write(truth, stamp + 10**6, joint_state(stamp, k, z, names=gap_names))
+        u = np.zeros(5) if t < phase_s else -2000.0 * z + 0.5
+        bag.write(force, stamp + 2 * 10**6, joint_state(stamp, k, efforts=u, names=act_names))
+        if (k + 1) % 100 == 0:
+            bag.flush()
+    bag.close()
+    return phase_s
