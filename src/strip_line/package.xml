@@ -1,0 +1,20 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>strip_line</name>
+  <version>0.1.0</version>
+  <description>Launcher of the strip stabilizer line: starts plant, controllers, gain scheduler, scenario and recorder as processes, shows live status, stops everything cleanly; scenario timelines on simulated time.</description>
+  <maintainer email="dev@strip-stabilizer.invalid">Strip stabilizer developers</maintainer>
+  <license>Apache-2.0</license>
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>strip_ros_common</exec_depend>
+  <exec_depend>strip_sim</exec_depend>
+  <exec_depend>strip_ppf_controller</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <test_depend>python3-pytest</test_depend>
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

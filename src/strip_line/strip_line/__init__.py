@@ -1,0 +1,1 @@
+"""strip_line: the launcher of the strip stabilizer line (docs/line.md)."""

@@ -1,0 +1,208 @@
+"""Line configuration: arrangement of the graph and the parameters of every node.
+
+The file (YAML; the packaged default is strip_line/config/line.yaml) has two parts::
+
+    line:          # how the graph is arranged and run
+      clock: lockstep | realtime
+      controllers: single | per_channel
+      ...
+    parameters:    # ROS parameters per node kind (dotted or nested names)
+      strip_sim: {...}
+      strip_ppf_controller: {...}   # every controller node gets these
+      gain_scheduler: {...}
+      strip_scenario: {...}
+
+A user file is merged over the packaged default (mappings merged key by key), so it
+only needs what it changes.  From it the launcher writes one ROS parameter file with an
+entry per node name.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import yaml
+
+CLOCKS = ('lockstep', 'realtime')
+ARRANGEMENTS = ('single', 'per_channel')
+ON_EXIT = ('stop', 'continue')
+NODE_KINDS = ('strip_sim', 'strip_ppf_controller', 'gain_scheduler', 'strip_scenario')
+LINE_KEYS = {
+    'clock': (str, CLOCKS),
+    'controllers': (str, ARRANGEMENTS),
+    'record': (bool, None),
+    'scheduler': (bool, None),
+    'bag_dir': (str, None),
+    'log_dir': (str, None),
+    'status_period_s': (float, (0.1, 60.0)),
+    'startup_timeout_s': (float, (1.0, 600.0)),
+    'stop_timeout_s': (float, (0.1, 60.0)),
+    'on_node_exit': (str, ON_EXIT),
+    'channels': (list, None),
+}
+
+
+class ConfigError(ValueError):
+    """The configuration is invalid; the message names the file and key."""
+
+
+@dataclass(frozen=True)
+class NodeSpec:
+    """One process to start: its executable (console script) and node name."""
+
+    kind: str
+    executable: str
+    name: str
+    parameters: dict
+
+
+def default_config_path() -> Path:
+    return Path(str(resources.files('strip_line') / 'config' / 'line.yaml'))
+
+
+def default_scenario_path() -> Path:
+    return Path(str(resources.files('strip_line') / 'scenarios' / 'default.yaml'))
+
+
+def _merge(base: dict, over: dict) -> dict:
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = _merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def _read_yaml(path: Path) -> dict:
+    try:
+        data = yaml.safe_load(Path(path).read_text())
+    except OSError as exc:
+        raise ConfigError(f'cannot read config {path}: {exc.strerror}') from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, 'problem_mark', None)
+        at = f' (line {mark.line + 1})' if mark is not None else ''
+        raise ConfigError(f'{path}: not valid YAML{at}') from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f'{path}: the config must be a mapping with line: and parameters:')
+    return data
+
+
+def flatten(params: dict, prefix: str = '') -> dict:
+    """Nested parameter mappings to dotted names."""
+    out = {}
+    for k, v in params.items():
+        name = f'{prefix}{k}'
+        if isinstance(v, dict):
+            out.update(flatten(v, name + '.'))
+        else:
+            out[name] = v
+    return out
+
+
+def nest(params: dict) -> dict:
+    """Dotted parameter names to nested mappings (the ROS parameter-file layout)."""
+    out: dict = {}
+    for name, v in params.items():
+        parts = name.split('.')
+        d = out
+        for p in parts[:-1]:
+            d = d.setdefault(p, {})
+        d[parts[-1]] = v
+    return out
+
+
+def load_config(path=None) -> dict:
+    """The packaged default merged with the file at ``path`` (if any), validated."""
+    cfg = _read_yaml(default_config_path())
+    source = str(default_config_path())
+    if path is not None:
+        user = _read_yaml(Path(path))
+        unknown = set(user) - {'line', 'parameters'}
+        if unknown:
+            raise ConfigError(f'{path}: unknown top-level key(s) {sorted(unknown)} '
+                              '(allowed: line, parameters)')
+        cfg = _merge(cfg, user)
+        source = str(path)
+    validate(cfg, source)
+    return cfg
+
+
+def validate(cfg: dict, source: str) -> None:
+    line = cfg.get('line') or {}
+    for key, value in line.items():
+        if key not in LINE_KEYS:
+            raise ConfigError(f'{source}: unknown line.{key} (allowed: {sorted(LINE_KEYS)})')
+        kind, allowed = LINE_KEYS[key]
+        if kind is float:
+            if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                    or not math.isfinite(value) or not allowed[0] <= value <= allowed[1]:
+                raise ConfigError(f'{source}: line.{key} must be a number in '
+                                  f'[{allowed[0]:g}, {allowed[1]:g}], got {value!r}')
+        elif not isinstance(value, kind):
+            raise ConfigError(f'{source}: line.{key} must be a {kind.__name__}, got {value!r}')
+        elif allowed is not None and value not in allowed:
+            raise ConfigError(f'{source}: line.{key} must be one of {allowed}, got {value!r}')
+    channels = line.get('channels', [1, 2, 3, 4, 5])
+    if not channels or any(not isinstance(c, int) or not 1 <= c <= 5 for c in channels) \
+            or len(set(channels)) != len(channels):
+        raise ConfigError(f'{source}: line.channels must be distinct channels 1..5, '
+                          f'got {channels!r}')
+    params = cfg.get('parameters') or {}
+    for kind in params:
+        if kind not in NODE_KINDS:
+            raise ConfigError(f'{source}: unknown parameters.{kind} (node kinds: '
+                              f'{list(NODE_KINDS)})')
+        if not isinstance(params[kind] or {}, dict):
+            raise ConfigError(f'{source}: parameters.{kind} must be a mapping')
+
+
+def node_specs(cfg: dict, clock: str, scenario_file: str) -> list[NodeSpec]:
+    """The processes of the line, in start order (plant, controllers, scheduler, scenario)."""
+    line = cfg['line']
+    params = {k: flatten(v or {}) for k, v in (cfg.get('parameters') or {}).items()}
+    sim_time = True  # in both clocks the plant's /clock drives every other node
+    channels = list(line.get('channels', [1, 2, 3, 4, 5]))
+    plant = dict(params.get('strip_sim', {}), mode=clock, use_sim_time=False)
+    plant['lockstep.channels'] = channels
+    specs = [NodeSpec('strip_sim', 'strip_sim', 'strip_sim', plant)]
+    ctrl = dict(params.get('strip_ppf_controller', {}), use_sim_time=sim_time)
+    if line['controllers'] == 'single':
+        names = ['strip_ppf_controller']
+        specs.append(NodeSpec('strip_ppf_controller', 'strip_ppf_controller', names[0],
+                              dict(ctrl, channels=channels)))
+    else:
+        names = [f'strip_ppf_controller_{c}' for c in channels]
+        for c, name in zip(channels, names):
+            specs.append(NodeSpec('strip_ppf_controller', 'strip_ppf_controller', name,
+                                  dict(ctrl, channel=c)))
+    if line.get('scheduler', True):
+        sched = dict(params.get('gain_scheduler', {}), use_sim_time=sim_time)
+        sched['controller_nodes'] = ['/' + n for n in names]
+        specs.append(NodeSpec('gain_scheduler', 'gain_scheduler', 'gain_scheduler', sched))
+    scen = dict(params.get('strip_scenario', {}), use_sim_time=True,
+                scenario_file=str(scenario_file))
+    scen['targets.plant'] = '/strip_sim'
+    scen['targets.controllers'] = ['/' + n for n in names]
+    scen['targets.scheduler'] = '/gain_scheduler' if line.get('scheduler', True) else ''
+    specs.append(NodeSpec('strip_scenario', 'strip_scenario', 'strip_scenario', scen))
+    return specs
+
+
+def params_file_text(specs: list[NodeSpec]) -> str:
+    """The ROS parameter file for these nodes (one entry per node name)."""
+    doc = {f'/{s.name}': {'ros__parameters': nest(s.parameters)} for s in specs}
+    return yaml.dump(doc, Dumper=_PlainDumper, sort_keys=False, default_flow_style=None)
+
+
+class _PlainDumper(yaml.SafeDumper):
+    """No anchors/aliases: the ROS parameter-file parser does not read them."""
+
+    def ignore_aliases(self, data):
+        return True

@@ -1,0 +1,32 @@
+# strip-line default configuration (docs/line.md).  A --config file is merged over
+# this one key by key, so it only needs what it changes.
+line:
+  clock: lockstep          # lockstep (simulated time, deterministic) | realtime
+  controllers: single      # single: five channels in one process | per_channel
+  channels: [1, 2, 3, 4, 5]
+  scheduler: true          # start the gain scheduler (if installed)
+  record: true             # start `strip-bag record` into bag_dir/<timestamp>/
+  bag_dir: bags
+  log_dir: log             # node logs and the generated parameter file
+  status_period_s: 1.0     # live status line period (wall clock)
+  startup_timeout_s: 60.0  # the recorder must be up within this
+  stop_timeout_s: 5.0      # SIGINT, wait, SIGTERM, wait, SIGKILL
+  on_node_exit: stop       # stop | continue (keep the others running, exit 1 at the end)
+
+parameters:
+  strip_sim:               # docs/plant.md
+    sample_period_s: 0.001
+    actuator_model: ideal
+    eccentricity:
+      enabled: true
+      amplitude_n: 1.0
+      frequency_hz: 5.0
+    lockstep:
+      startup_timeout_s: 30.0
+      channel_timeout_s: 1.0
+  strip_ppf_controller:    # docs/controller.md
+    filter_frequency_hz: 5.0
+    k_int: 10.0
+  gain_scheduler: {}       # docs/scheduler.md
+  strip_scenario:
+    tension_period_s: 0.01

@@ -1,0 +1,115 @@
+"""Live status of a running line: one compact line per second.
+
+    t=  12.0 s  x2.3  T= 800 kgf  K_PPF=2614 N/m  K_crit=3268 (true 3268) N/m  vib= 12.3 um  OK
+
+Sources: /strip/plant_status (simulated time, tension, K_crit ideal and true, vibration
+RMS, plant faults), /diagnostics (controller channels' ``k_ppf``, the scheduler's
+K_crit, every WARN/ERROR).  :func:`format_status` is ROS-free.
+"""
+
+from __future__ import annotations
+
+import time
+
+LEVEL_NAMES = {0: 'OK', 1: 'WARN', 2: 'ERROR', 3: 'STALE'}
+
+
+def level_of(status) -> int:
+    """DiagnosticStatus.level as an int (rclpy gives a one-byte bytes object)."""
+    lv = status.level
+    return lv[0] if isinstance(lv, (bytes, bytearray)) else int(lv)
+
+
+def _f(values: dict, key: str, default=float('nan')) -> float:
+    try:
+        return float(values[key])
+    except (KeyError, ValueError):
+        return default
+
+
+def format_status(plant: dict | None, k_ppf: list, k_crit_scheduler: float | None,
+                  faults: list) -> str:
+    """One status line from the plant's key values, controller gains, scheduler's K_crit
+    and the active faults (list of 'node: message')."""
+    if not plant:
+        head = 'waiting for the plant'
+    else:
+        rf = _f(plant, 'realtime_factor')
+        head = (f"t={_f(plant, 'sim_time_s'):7.1f} s  x{rf:.1f}  "
+                f"T={_f(plant, 'tension_kgf'):5.0f} kgf")
+    if k_ppf:
+        lo, hi = min(k_ppf), max(k_ppf)
+        gain = f'K_PPF={lo:5.0f}' if hi - lo < 0.5 else f'K_PPF={lo:.0f}..{hi:.0f}'
+    else:
+        gain = 'K_PPF=  n/a'
+    parts = [head, gain + ' N/m']
+    if plant:
+        ideal, true = _f(plant, 'k_crit_ideal_n_per_m'), _f(plant, 'k_crit_true_n_per_m')
+        kc = f'{k_crit_scheduler:.0f}' if k_crit_scheduler is not None else f'{ideal:.0f}'
+        parts.append(f'K_crit={kc} (true {true:.0f}) N/m')
+        parts.append(f"vib={_f(plant, 'vibration_rms_m') * 1e6:6.1f} um")
+    if len(faults) > 2:
+        faults = faults[:2] + [f'+{len(faults) - 2} more']
+    parts.append('faults: ' + ('; '.join(faults) if faults else 'none'))
+    return '  '.join(parts)
+
+
+class LineMonitor:
+    """Collects the status topics (needs rclpy; created inside the launcher)."""
+
+    def __init__(self, node):
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+
+        from strip_ros_common import qos, topics
+        self.node = node
+        self.plant = None
+        self.plant_level = 0
+        self.plant_message = ''
+        self.k_ppf = {}
+        self.k_crit_scheduler = None
+        self.faults = {}
+        self.last_plant_wall = None
+        node.create_subscription(DiagnosticStatus, topics.PLANT_STATUS, self._on_plant,
+                                 qos.latched())
+        node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
+                                 qos.events())
+
+    def _on_plant(self, msg) -> None:
+        self.plant = {kv.key: kv.value for kv in msg.values}
+        self.plant_level, self.plant_message = level_of(msg), msg.message
+        self.last_plant_wall = time.monotonic()
+
+    def _on_diag(self, msg) -> None:
+        for st in msg.status:
+            values = {kv.key: kv.value for kv in st.values}
+            if 'k_ppf' in values:
+                try:
+                    self.k_ppf[st.name] = float(values['k_ppf'])
+                except ValueError:
+                    pass
+            for key in ('k_crit_n_per_m', 'k_crit', 'k_crit_scheduled_n_per_m'):
+                if key in values and 'sched' in st.name:
+                    try:
+                        self.k_crit_scheduler = float(values[key])
+                    except ValueError:
+                        pass
+                    break
+            if st.name.startswith('strip_sim'):
+                continue  # the plant's own status comes from plant_status
+            level = level_of(st)
+            if level >= 1:
+                self.faults[st.name] = (level, st.message)
+            else:
+                self.faults.pop(st.name, None)
+
+    def active_faults(self) -> list[str]:
+        out = []
+        if self.plant and self.plant_level >= 1:
+            out.append(f'{LEVEL_NAMES.get(self.plant_level, "?")} plant: {self.plant_message}')
+        for name, (level, message) in sorted(self.faults.items()):
+            out.append(f'{LEVEL_NAMES.get(level, "?")} {name}: {message}')
+        return out
+
+    def line(self) -> str:
+        return format_status(self.plant, list(self.k_ppf.values()), self.k_crit_scheduler,
+                             self.active_faults())
