@@ -1,0 +1,483 @@
+"""Online PPF gain schedule K_PPF = margin (K_crit(T) - k_neg) and the instability guard.
+
+The stability limit K_crit(T) = 1 / lambda_max(g(T)) (eqs. 48-50) grows with the line
+tension T, so the gain that is safe at one tension may be unstable at a lower one.  The
+rules of :class:`GainSchedule` (ROS-free, time comes in as ``dt``):
+
+* a falling tension lowers the gain at once (the tension is rounded *down* to a grid of
+  ``tension_resolution_n``, so the limit used is never above the true one: K_crit grows
+  monotonically with T);
+* a rising tension raises it at most at ``rise_rate_n_per_m_s`` [N/m per s], and only once
+  every reading of the last ``rise_hold_s`` is ``rise_deadband_n`` above the tension in
+  use (then to the lowest of them): tension noise cannot make the gain chatter, it
+  settles at the lower envelope of the noise;
+* an invalid tension (not finite, not positive, outside [tension_min_n, tension_max_n]) is
+  rejected with a reason and the last safe gain stays; a finite reading *below* the range
+  additionally lowers the gain to the one of tension_min_n (it never raises it);
+* before the first tension the gain is the one of ``tension_min_n``;
+* a new coil (width, thickness) rebuilds the model and reschedules by the same rules;
+* the magnets' negative stiffness k_neg [N/m] per actuator lowers the limit to
+  K_crit - k_neg (an extra stiffness -k_neg at every actuator shifts 1/lambda_max(g) by
+  exactly -k_neg, see :mod:`strip_model.stability`);
+* a cap (set by the instability guard) bounds the applied gain until it is cleared; after
+  that the gain rises at the limited rate.
+
+:class:`InstabilityGuard` watches the displacements: it latches a trip when the window
+envelope of some channel grows exponentially (not a disturbance building up to a steady
+level) or when a displacement exceeds an absolute excursion limit.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import threading
+import time
+from collections import OrderedDict, deque
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .fem import build_fe_model
+from .params import StripParameters, kgf_to_n
+from .stability import dc_gain, k_crit_equal
+
+
+def _number(name: str, value, low: float = -math.inf, high: float = math.inf,
+            open_low: bool = False) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f'{name} must be a number, got {value!r}') from None
+    if not math.isfinite(value) or value < low or value > high or (open_low and value == low):
+        raise ValueError(f'{name} must be finite and in {"(" if open_low else "["}{low:g}, '
+                         f'{high:g}], got {value!r}')
+    return value
+
+
+@dataclass(frozen=True)
+class StabilityLimit:
+    """g(T) [m/N] (5x5, eq. 48) and K_crit(T) [N/m] (eq. 50) at the grid tension [N]."""
+
+    tension_n: float
+    g: np.ndarray
+    k_crit: float
+    compute_s: float
+    params: StripParameters
+
+
+class StabilityLimits:
+    """K_crit(T) per geometry, cached on a tension grid rounded down (conservative).
+
+    ``limit(T)`` factors K(T) once per grid tension and geometry; thread safe, so a
+    worker thread can compute while the caller keeps running.  ``conservative(T)``
+    returns at once the cached limit of the highest grid tension <= T (or None).
+    """
+
+    def __init__(self, tension_resolution_n: float = 10.0, cache_size: int = 1024):
+        self.resolution_n = _number('tension_resolution_n', tension_resolution_n, 0.0, 1e4,
+                                    open_low=True)
+        self._cache: OrderedDict = OrderedDict()
+        self._size = int(cache_size)
+        self._lock = threading.Lock()
+
+    def grid(self, tension_n: float) -> float:
+        """The grid tension at or below T [N]."""
+        return math.floor(tension_n / self.resolution_n + 1e-9) * self.resolution_n
+
+    def limit(self, params: StripParameters, tension_n: float) -> StabilityLimit:
+        t_grid = self.grid(tension_n)
+        key = (params, round(t_grid / self.resolution_n))
+        with self._lock:
+            hit = self._cache.get(key)
+            if hit is not None:
+                self._cache.move_to_end(key)
+                return hit
+        start = time.perf_counter()
+        model = build_fe_model(params)
+        g = dc_gain(model, t_grid)
+        result = StabilityLimit(tension_n=t_grid, g=g, k_crit=k_crit_equal(g),
+                                compute_s=time.perf_counter() - start, params=params)
+        with self._lock:
+            self._cache[key] = result
+            while len(self._cache) > self._size:
+                self._cache.popitem(last=False)
+        return result
+
+    def conservative(self, params: StripParameters, tension_n: float):
+        """Cached limit at the highest grid tension <= T for this geometry, else None."""
+        best = None
+        with self._lock:
+            for (p, _), lim in self._cache.items():
+                if p == params and lim.tension_n <= tension_n + 1e-9 and \
+                        (best is None or lim.tension_n > best.tension_n):
+                    best = lim
+        return best
+
+
+@dataclass(frozen=True)
+class ScheduleSettings:
+    """Rules of the gain schedule (SI units; defaults from the paper's 600-1300 kgf tests).
+
+    ``margin`` K_PPF / (K_crit - k_neg) (0-1), ``tension_min_n``/``tension_max_n`` the
+    valid tension range [N], ``rise_rate_n_per_m_s`` the largest rise of K_PPF [N/m per
+    s], ``rise_deadband_n`` the tension rise [N] needed before the gain follows upwards,
+    ``rise_hold_s`` how long [s] every reading must have stayed that high,
+    ``magnet_negative_stiffness_n_per_m`` k_neg >= 0 per actuator [N/m].
+    """
+
+    margin: float = 0.8
+    tension_min_n: float = kgf_to_n(600.0)
+    tension_max_n: float = kgf_to_n(2000.0)
+    rise_rate_n_per_m_s: float = 500.0
+    rise_deadband_n: float = 50.0
+    rise_hold_s: float = 1.0
+    magnet_negative_stiffness_n_per_m: float = 0.0
+
+    def __post_init__(self) -> None:
+        _number('margin', self.margin, 0.0, 1.0, open_low=True)
+        _number('tension_min_n [N]', self.tension_min_n, 0.0, 2e5, open_low=True)
+        _number('tension_max_n [N]', self.tension_max_n, self.tension_min_n, 2e5,
+                open_low=True)
+        _number('rise_rate_n_per_m_s [N/m/s]', self.rise_rate_n_per_m_s, 0.0, 1e7,
+                open_low=True)
+        _number('rise_deadband_n [N]', self.rise_deadband_n, 0.0, 1e5)
+        _number('rise_hold_s [s]', self.rise_hold_s, 0.0, 3600.0)
+        _number('magnet_negative_stiffness_n_per_m [N/m]',
+                self.magnet_negative_stiffness_n_per_m, 0.0, 1e7)
+
+    def with_(self, **changes) -> 'ScheduleSettings':
+        return dataclasses.replace(self, **changes)
+
+
+@dataclass
+class Decision:
+    """What the schedule decided (all SI): published on /strip/schedule."""
+
+    tension_n: float  # last valid measured tension [N] (nan before the first)
+    tension_used_n: float  # grid tension the limit was computed for [N]
+    g: np.ndarray  # DC compliance g(T) [m/N]
+    k_crit: float  # 1/lambda_max(g) [N/m] (ideal force source)
+    k_crit_true: float  # K_crit - k_neg [N/m]
+    k_neg: float
+    margin: float
+    k_target: float  # margin * max(K_crit_true, 0) [N/m]
+    k_applied: float  # what the controllers get now [N/m]
+    cap: float | None  # guard cap [N/m] or None
+    compute_s: float  # time to compute g and K_crit [s]
+    width_m: float
+    thickness_m: float
+    event: str = ''
+
+
+class GainSchedule:
+    """The scheduling rules (see the module docstring); ROS-free, time enters as dt [s].
+
+    Typical use: ``update_tension(T, t)`` per reading (computing K_crit when needed,
+    about 50 ms at the default mesh, cached) and ``advance(dt)`` to ramp a rising gain.
+    A caller that must not block uses ``observe(T, t)`` (cheap), then on 'fall'
+    ``fall_at_once(T)`` (a cached conservative limit), and ``apply_limit(...)`` once a
+    worker has computed ``limits.limit(params, T)``; a result overtaken by a later fall
+    is ignored.
+    """
+
+    def __init__(self, settings: ScheduleSettings | None = None,
+                 params: StripParameters | None = None,
+                 limits: StabilityLimits | None = None):
+        self.settings = settings or ScheduleSettings()
+        self.params = params or StripParameters()
+        self.limits = limits or StabilityLimits()
+        self.tension_n = math.nan
+        self.cap: float | None = None
+        self.rejected = 0
+        self._window: deque = deque()
+        first = self.limits.limit(self.params, self.settings.tension_min_n)
+        self._safe_tension_n = first.tension_n
+        self._set_limit(first)
+        self.k_applied = self.k_target
+        self.event = 'initial: safe gain of the lowest configured tension'
+
+    # --- limits -------------------------------------------------------------------------
+    def _set_limit(self, lim: StabilityLimit) -> None:
+        self.limit = lim
+        self.k_crit_true = lim.k_crit - self.settings.magnet_negative_stiffness_n_per_m
+        self.k_target = self.settings.margin * max(self.k_crit_true, 0.0)
+
+    def _cap(self, k: float) -> float:
+        return k if self.cap is None else min(k, self.cap)
+
+    def apply_limit(self, lim: StabilityLimit, event: str = '') -> float:
+        """Use a computed limit: a lower target applies at once, a higher one ramps."""
+        if lim.params != self.params:
+            return self.k_applied  # computed for a coil no longer in the line
+        if lim.tension_n > self._safe_tension_n + 1e-9:
+            return self.k_applied  # a rise overtaken by a later fall
+        self._set_limit(lim)
+        if self.k_target < self.k_applied:
+            self.k_applied = self.k_target
+        self.k_applied = self._cap(self.k_applied)
+        if event:
+            self.event = event
+        return self.k_applied
+
+    # --- tension ------------------------------------------------------------------------
+    def validate_tension(self, tension_n) -> float:
+        s = self.settings
+        try:
+            value = float(tension_n)
+        except (TypeError, ValueError):
+            raise ValueError(f'tension {tension_n!r} is not a number') from None
+        if not math.isfinite(value) or not s.tension_min_n <= value <= s.tension_max_n:
+            raise ValueError(f'tension {tension_n!r} N rejected: outside the configured range '
+                             f'[{s.tension_min_n:.1f}, {s.tension_max_n:.1f}] N')
+        return value
+
+    def observe(self, tension_n, t_s: float) -> tuple[str, float]:
+        """Record a tension reading [N] at time t [s]; returns (action, tension for K_crit).
+
+        action: 'reject' (invalid; see :meth:`reject`), 'hold', 'fall' (lower the gain at
+        once: the reading's grid tension is below the one in use) or 'rise' (the lowest
+        reading of the last ``rise_hold_s`` is ``rise_deadband_n`` above the one in use).
+        Changes no gain: the caller computes the limit and calls :meth:`apply_limit`.
+        """
+        try:
+            value = self.validate_tension(tension_n)
+        except ValueError:
+            return 'reject', math.nan
+        t_s = float(t_s)
+        if self._window and t_s < self._window[-1][0]:
+            self._window.clear()  # time jumped back
+        self._window.append((t_s, value))
+        hold = self.settings.rise_hold_s
+        while self._window[0][0] < t_s - hold:
+            self._window.popleft()
+        self.tension_n = value
+        used = self.limit.tension_n
+        if self.limits.grid(value) < min(used, self._safe_tension_n) - 1e-9:
+            self._safe_tension_n = self.limits.grid(value)
+            return 'fall', value
+        covered = t_s - self._window[0][0] >= 0.9 * hold
+        lowest = min(v for _, v in self._window)
+        if covered and lowest >= used + self.settings.rise_deadband_n and \
+                self.limits.grid(lowest) > used + 1e-9:
+            self._safe_tension_n = self.limits.grid(lowest)
+            return 'rise', lowest
+        return 'hold', value
+
+    def reject(self, tension_n) -> str:
+        """Count a rejected reading and return the reason; the gain stays.
+
+        A finite reading below the range lowers the gain to the one of tension_min_n
+        (an invalid reading never raises the gain).
+        """
+        self.rejected += 1
+        try:
+            self.validate_tension(tension_n)
+            return ''
+        except ValueError as exc:
+            reason = str(exc)
+        try:
+            value = float(tension_n)
+        except (TypeError, ValueError):
+            value = math.nan
+        if math.isfinite(value) and value < self.settings.tension_min_n:
+            floor = self.limits.limit(self.params, self.settings.tension_min_n)
+            if floor.tension_n < self.limit.tension_n:
+                self._safe_tension_n = floor.tension_n
+                self.apply_limit(floor, 'tension below range: gain of the lowest tension')
+                return (f'{reason}; below the range: K_PPF lowered to {self.k_applied:.1f} '
+                        'N/m, the gain of the lowest configured tension')
+        return f'{reason}; keeping K_PPF = {self.k_applied:.1f} N/m'
+
+    def fall_at_once(self, tension_n: float) -> float:
+        """Lower the gain at once from the cache (a limit at a grid tension <= T)."""
+        lim = self.limits.conservative(self.params, tension_n)
+        if lim is not None and lim.tension_n < self.limit.tension_n:
+            self.apply_limit(lim, f'tension fell to {tension_n:.1f} N (cached limit)')
+        return self.k_applied
+
+    def update_tension(self, tension_n, t_s: float) -> str:
+        """observe() and apply synchronously (computing K_crit: ~50 ms uncached)."""
+        kind, tension = self.observe(tension_n, t_s)
+        if kind == 'reject':
+            self.reject(tension_n)
+        elif kind in ('fall', 'rise'):
+            self.apply_limit(self.limits.limit(self.params, tension),
+                             f'tension {kind} to {tension:.1f} N')
+        return kind
+
+    # --- coil, time, cap ----------------------------------------------------------------
+    def coil_params(self, width_m, thickness_m) -> StripParameters:
+        """Validated geometry of a new coil (raises ValueError with the reason)."""
+        width = _number('coil width_m [m]', width_m, 0.0, 10.0, open_low=True)
+        thick = _number('coil thickness_m [m]', thickness_m, 0.0, 0.05, open_low=True)
+        return self.params.with_(width_m=width, thickness_m=thick)
+
+    def set_params(self, params: StripParameters, lim: StabilityLimit | None = None) -> float:
+        """Switch to a new coil geometry and reschedule at the tension in use."""
+        self.params = params
+        lim = lim or self.limits.limit(params, self.limit.tension_n)
+        return self.apply_limit(lim, f'coil {params.width_m:g} m x '
+                                     f'{params.thickness_m * 1e3:g} mm')
+
+    def advance(self, dt: float) -> float:
+        """Ramp a rising gain by at most rise_rate * dt [s]; returns K applied [N/m]."""
+        dt = _number('dt [s]', dt, 0.0, 1e6)
+        if self.k_applied < self.k_target:
+            self.k_applied = min(self.k_target,
+                                 self.k_applied + self.settings.rise_rate_n_per_m_s * dt)
+        elif self.k_applied > self.k_target:
+            self.k_applied = self.k_target
+        self.k_applied = self._cap(self.k_applied)
+        return self.k_applied
+
+    def set_cap(self, cap: float | None) -> float:
+        """Bound the applied gain (guard trip) or clear the bound (None)."""
+        self.cap = None if cap is None else _number('cap [N/m]', cap, 0.0, 1e7)
+        self.k_applied = self._cap(self.k_applied)
+        return self.k_applied
+
+    def set_settings(self, settings: ScheduleSettings) -> float:
+        """New rules (margin, k_neg, rates...): a lower target applies at once."""
+        self.settings = settings
+        return self.apply_limit(self.limit)
+
+    def decision(self) -> Decision:
+        lim = self.limit
+        return Decision(tension_n=self.tension_n, tension_used_n=lim.tension_n, g=lim.g,
+                        k_crit=lim.k_crit, k_crit_true=self.k_crit_true,
+                        k_neg=self.settings.magnet_negative_stiffness_n_per_m,
+                        margin=self.settings.margin, k_target=self.k_target,
+                        k_applied=self.k_applied, cap=self.cap, compute_s=lim.compute_s,
+                        width_m=self.params.width_m, thickness_m=self.params.thickness_m,
+                        event=self.event)
+
+
+# --- instability guard ----------------------------------------------------------------
+
+@dataclass(frozen=True)
+class GuardSettings:
+    """Instability guard thresholds (SI units).
+
+    ``window_s``: envelope window [s]; ``growth_windows``: consecutive window-to-window
+    growths needed; ``min_window_growth``: each envelope at least this factor above the
+    previous; ``growth_factor``: total growth over those windows; ``floor_m``: envelopes
+    below it never trip (noise); ``excursion_limit_m``: |w| beyond it trips at once (the
+    magnets are ``nominal_gap`` = 15 mm away); ``trip_gain_fraction``: K_PPF after a trip,
+    as a fraction of the gain at the trip.
+    """
+
+    window_s: float = 0.2
+    growth_windows: int = 3
+    min_window_growth: float = 1.05
+    growth_factor: float = 1.4
+    floor_m: float = 0.5e-3
+    excursion_limit_m: float = 6e-3
+    trip_gain_fraction: float = 0.25
+
+    def __post_init__(self) -> None:
+        _number('window_s [s]', self.window_s, 0.0, 10.0, open_low=True)
+        if not isinstance(self.growth_windows, int) or not 2 <= self.growth_windows <= 50:
+            raise ValueError(f'growth_windows must be an integer 2-50, got '
+                             f'{self.growth_windows!r}')
+        _number('min_window_growth', self.min_window_growth, 1.0, 100.0, open_low=True)
+        _number('growth_factor', self.growth_factor, 1.0, 1e3, open_low=True)
+        _number('floor_m [m]', self.floor_m, 0.0, 1.0)
+        _number('excursion_limit_m [m]', self.excursion_limit_m, 0.0, 1.0, open_low=True)
+        _number('trip_gain_fraction', self.trip_gain_fraction, 0.0, 1.0)
+
+
+@dataclass
+class GuardTrip:
+    reason: str
+    channel: int  # 1-based
+    time_s: float
+    envelope_m: float
+
+
+@dataclass
+class InstabilityGuard:
+    """Latches a trip on exponential growth of a channel's envelope or a large excursion.
+
+    ``update(w, t)`` takes one sample of the displacements w [m] (NaN = missing) at time t
+    [s].  Growth test per completed window: the last ``growth_windows`` window-to-window
+    ratios of the envelope max|w| all exceed ``min_window_growth``, multiply to at least
+    ``growth_factor``, the latest is at least half the first in log (growth not slowing:
+    a disturbance or a resonance building up to a steady level slows down, an unstable
+    loop does not), and the envelope exceeds ``floor_m``.
+    """
+
+    settings: GuardSettings = field(default_factory=GuardSettings)
+    n_channels: int = 5
+    trip: GuardTrip | None = None
+
+    def __post_init__(self) -> None:
+        self.restart()
+
+    def restart(self) -> None:
+        """Forget the windows (time jumped); a latched trip stays."""
+        self._window_start = None
+        self._last_t = None
+        self._peak = np.zeros(self.n_channels)
+        self._envelopes = deque(maxlen=self.settings.growth_windows + 1)
+
+    def reset(self) -> None:
+        """Clear a latched trip (operator action) and the windows."""
+        self.trip = None
+        self.restart()
+
+    @property
+    def tripped(self) -> bool:
+        return self.trip is not None
+
+    def update(self, w_m, t_s: float) -> GuardTrip | None:
+        """Feed one sample; returns the trip when this sample latches one."""
+        w = np.abs(np.asarray(w_m, dtype=float))
+        if self._last_t is not None and t_s < self._last_t:
+            self.restart()
+        self._last_t = t_s
+        if self._window_start is None:
+            self._window_start = t_s
+        if self.trip is not None:
+            return None
+        valid = np.isfinite(w)
+        s = self.settings
+        if np.any(w[valid] > s.excursion_limit_m):
+            ch = int(np.nanargmax(np.where(valid, w, -1.0)))
+            return self._latch(f'channel {ch + 1}: displacement {w[ch] * 1e3:.2f} mm beyond '
+                               f'the {s.excursion_limit_m * 1e3:g} mm excursion limit',
+                               ch, t_s, w[ch])
+        np.maximum(self._peak, np.where(valid, w, 0.0), out=self._peak)
+        if t_s - self._window_start >= s.window_s:
+            self._envelopes.append(self._peak.copy())
+            self._peak[:] = 0.0
+            self._window_start = t_s
+            return self._check_growth(t_s)
+        return None
+
+    def _check_growth(self, t_s: float) -> GuardTrip | None:
+        s = self.settings
+        if len(self._envelopes) <= s.growth_windows:
+            return None
+        env = np.array(self._envelopes)  # (n+1, channels)
+        with np.errstate(divide='ignore', invalid='ignore'):
+            ratios = env[1:] / env[:-1]
+        growing = np.all(ratios > s.min_window_growth, axis=0)
+        total = env[-1] / np.where(env[0] > 0, env[0], np.inf)
+        # an unstable loop grows at a steady or rising rate; a disturbance switched on or
+        # a resonance building up grows fastest first and then levels off
+        steady = np.log(ratios[-1]) >= 0.5 * np.log(np.max(ratios, axis=0))
+        hit = growing & (total >= s.growth_factor) & steady & (env[-1] >= s.floor_m)
+        if not np.any(hit):
+            return None
+        ch = int(np.argmax(np.where(hit, env[-1], -1.0)))
+        rate = math.log(total[ch]) / (s.growth_windows * s.window_s)
+        return self._latch(f'channel {ch + 1}: vibration envelope grew x{total[ch]:.1f} in '
+                           f'{s.growth_windows * s.window_s:g} s (growth rate {rate:.2f} 1/s) '
+                           f'to {env[-1, ch] * 1e3:.2f} mm: loop unstable', ch, t_s,
+                           env[-1, ch])
+
+    def _latch(self, reason, ch, t_s, envelope) -> GuardTrip:
+        self.trip = GuardTrip(reason=reason, channel=ch + 1, time_s=float(t_s),
+                              envelope_m=float(envelope))
+        return self.trip

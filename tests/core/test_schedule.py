@@ -1,0 +1,299 @@
+"""Gain schedule rules, K_crit cache and the instability guard (strip_model.schedule)."""
+
+import math
+
+import numpy as np
+import pytest
+from strip_model.control import ChannelController, ChannelSettings
+from strip_model.fem import build_fe_model
+from strip_model.krylov import reduce
+from strip_model.params import StripParameters, kgf_to_n
+from strip_model.plant import DiscreteStripPlant
+from strip_model.schedule import (
+    GainSchedule,
+    GuardSettings,
+    InstabilityGuard,
+    ScheduleSettings,
+    StabilityLimits,
+)
+from strip_model.stability import k_crit
+
+T600, T800, T1300 = kgf_to_n(600), kgf_to_n(800), kgf_to_n(1300)
+
+
+@pytest.fixture(scope='module')
+def limits():
+    return StabilityLimits()
+
+
+def test_limit_is_the_core_k_crit_rounded_down_and_cached(limits):
+    params = StripParameters()
+    lim = limits.limit(params, T600)
+    assert lim.tension_n <= T600 < lim.tension_n + limits.resolution_n
+    assert lim.k_crit == pytest.approx(k_crit(build_fe_model(params), lim.tension_n), rel=1e-12)
+    assert lim.k_crit == pytest.approx(2499.7, rel=2e-3)  # paper 2491.5 (Table 3)
+    assert lim.k_crit <= k_crit(build_fe_model(params), T600)  # conservative
+    assert limits.limit(params, T600 + 0.5 * (lim.tension_n + 10 - T600)) is lim
+    np.testing.assert_allclose(lim.g, lim.g.T)
+    assert limits.conservative(params, T600 + 1000.0) is lim or \
+        limits.conservative(params, T600 + 1000.0).tension_n <= T600 + 1000.0
+
+
+def test_initial_gain_is_safe_for_the_lowest_tension(limits):
+    sched = GainSchedule(limits=limits)
+    assert math.isnan(sched.tension_n)
+    assert sched.k_applied == pytest.approx(0.8 * limits.limit(StripParameters(), T600).k_crit)
+    assert sched.k_applied == pytest.approx(1999.8, rel=2e-3)  # 0.8 x 2499.7
+
+
+def test_fall_at_once_rise_rate_limited(limits):
+    sched = GainSchedule(ScheduleSettings(rise_rate_n_per_m_s=500.0), limits=limits)
+    assert sched.update_tension(T1300, 0.0) == 'hold'  # must stay high for rise_hold_s
+    assert sched.update_tension(T1300, 0.5) == 'hold'
+    assert sched.update_tension(T1300, 1.0) == 'rise'
+    start = sched.k_applied
+    target = sched.k_target
+    assert target == pytest.approx(0.8 * 5143.0, rel=2e-3)
+    assert sched.k_applied == start  # not yet
+    sched.advance(1.0)
+    assert sched.k_applied == pytest.approx(start + 500.0)
+    for _ in range(100):
+        sched.advance(0.1)
+    assert sched.k_applied == pytest.approx(target)
+    assert sched.update_tension(T800, 12.0) == 'fall'
+    assert sched.k_applied == pytest.approx(0.8 * 3267.5, rel=2e-3)  # at once, no advance
+
+
+def test_tension_noise_does_not_make_the_gain_chatter(limits):
+    rng = np.random.default_rng(7)
+    sched = GainSchedule(limits=limits)
+    history = []
+    for k, reading in enumerate(T800 + rng.normal(0.0, 15.0, 3000)):
+        sched.update_tension(reading, k * 0.01)
+        history.append(sched.advance(0.01))
+    history = np.array(history)
+    moves = np.diff(history[1000:])
+    assert np.count_nonzero(moves > 0) == 0
+    assert np.count_nonzero(moves < 0) <= 3
+    # it sits at the safe (lower) edge of the noise
+    low = limits.limit(StripParameters(), T800 - 4 * 15.0).k_crit
+    assert 0.8 * low <= history[-1] <= 0.8 * limits.limit(StripParameters(), T800).k_crit
+
+
+@pytest.mark.parametrize('bad', [math.nan, math.inf, -100.0, 0.0, 1e9, 'abc', None])
+def test_invalid_tension_rejected_last_gain_stays(limits, bad):
+    sched = GainSchedule(ScheduleSettings(rise_hold_s=0.0), limits=limits)
+    sched.update_tension(T1300, 0.0)
+    sched.advance(100.0)
+    before = sched.k_applied
+    assert sched.observe(bad, 1.0) == ('reject', pytest.approx(math.nan, nan_ok=True))
+    assert sched.update_tension(bad, 1.0) == 'reject'
+    if isinstance(bad, float) and math.isfinite(bad) and bad < T600:
+        # a finite reading below the range never raises the gain; it falls to the minimum's
+        assert sched.k_applied == pytest.approx(0.8 * limits.limit(StripParameters(),
+                                                                   T600).k_crit)
+    else:
+        assert sched.k_applied == before
+    assert sched.rejected == 1
+    assert 'N/m' in sched.reject(bad)
+    with pytest.raises(ValueError, match='rejected|not a number'):
+        sched.validate_tension(bad)
+
+
+def test_negative_stiffness_lowers_the_limit(limits):
+    sched = GainSchedule(ScheduleSettings(magnet_negative_stiffness_n_per_m=300.0),
+                         limits=limits)
+    k_c = limits.limit(StripParameters(), T600).k_crit
+    assert sched.k_crit_true == pytest.approx(k_c - 300.0)
+    assert sched.k_applied == pytest.approx(0.8 * (k_c - 300.0))
+    sched.set_settings(sched.settings.with_(magnet_negative_stiffness_n_per_m=5000.0))
+    assert sched.k_applied == 0.0 and sched.k_target == 0.0
+
+
+def test_coil_change_reschedules(limits):
+    sched = GainSchedule(ScheduleSettings(rise_hold_s=0.0), limits=limits)
+    sched.update_tension(T800, 0.0)
+    sched.advance(100.0)
+    before = sched.k_applied
+    thin = sched.coil_params(1.1, 0.6e-3)
+    sched.set_params(thin)
+    expected = 0.8 * k_crit(build_fe_model(thin), sched.limit.tension_n)
+    assert sched.k_target == pytest.approx(expected, rel=1e-9)
+    if expected < before:
+        assert sched.k_applied == pytest.approx(expected)
+    else:
+        assert sched.k_applied == before  # a rise waits for the ramp
+    for bad in ((math.nan, 0.8e-3), (1.2, -1.0), (0.9, 0.8e-3)):  # 0.9 m: magnets off strip
+        with pytest.raises(ValueError):
+            sched.coil_params(*bad)
+
+
+def test_guard_cap_and_release(limits):
+    sched = GainSchedule(ScheduleSettings(rise_hold_s=0.0), limits=limits)
+    sched.update_tension(T800, 0.0)
+    sched.advance(100.0)
+    full = sched.k_applied
+    assert sched.set_cap(0.25 * full) == pytest.approx(0.25 * full)
+    sched.advance(10.0)
+    assert sched.k_applied == pytest.approx(0.25 * full)
+    sched.set_cap(None)
+    sched.advance(0.1)
+    assert sched.k_applied == pytest.approx(0.25 * full + 50.0)
+
+
+def test_fall_at_once_uses_a_conservative_cached_limit(limits):
+    sched = GainSchedule(ScheduleSettings(rise_hold_s=0.0), limits=limits)
+    sched.update_tension(T1300, 0.0)
+    sched.advance(100.0)
+    assert sched.observe(T800 + 3.0, 1.0)[0] == 'fall'
+    sched.fall_at_once(T800 + 3.0)  # nothing cached between 600 and 800 kgf: uses 600
+    assert sched.k_applied <= 0.8 * k_crit(build_fe_model(StripParameters()), T800)
+    assert sched.limit.tension_n <= T800 + 3.0
+
+
+# --- instability guard -------------------------------------------------------------------
+
+DT = 1e-3
+
+
+@pytest.fixture(scope='module')
+def reduced():
+    return reduce(build_fe_model(), [T600, T800], q=6)
+
+
+def simulate(reduced, gain_of_t, tension_of_t=lambda t: T600, seconds=4.0, seed=1,
+             disturbance_n=2.0, noise_n=0.5, filter_hz=5.0, onset_s=0.5):
+    """Five channels + guard on the ZOH strip; 5 Hz eccentricity and air-knife noise.
+
+    Disturbance: a 5 Hz force of ``disturbance_n`` at every actuator from ``onset_s`` plus
+    white force noise ``noise_n`` [N] per channel; sensor noise 20 um.  Returns the guard
+    and the largest |w| up to the trip [m].
+    """
+    rng = np.random.default_rng(seed)
+    plant = DiscreteStripPlant(reduced, tension_of_t(0.0), DT)
+    chans = [ChannelController(ChannelSettings(k_ppf=gain_of_t(0.0),
+                                               filter_frequency_hz=filter_hz))
+             for _ in range(5)]
+    guard = InstabilityGuard()
+    y = plant.output()
+    peak = 0.0
+    for k in range(int(seconds / DT)):
+        t = k * DT
+        if k % 10 == 0:
+            plant.set_tension(tension_of_t(t))
+            gain = gain_of_t(t) * (GuardSettings().trip_gain_fraction if guard.tripped else 1)
+            for c in chans:
+                if c.settings.k_ppf != gain:
+                    c.configure(k_ppf=gain)
+        measured = y + rng.normal(0.0, 20e-6, 5)
+        guard.update(measured, t)
+        if not guard.tripped:
+            peak = max(peak, float(np.abs(y).max()))
+        u = np.array([c.step(w, DT) for c, w in zip(chans, measured)])
+        d = disturbance_n * math.sin(2 * math.pi * 5.0 * t) * (t > onset_s)
+        y = plant.step(u + d + rng.normal(0.0, noise_n, 5))
+    return guard, peak, float(np.abs(y).max())
+
+
+def k_crit_reduced(reduced, tension):
+    return 1.0 / np.linalg.eigvalsh(reduced.dc_gain(tension)).max()
+
+
+@pytest.mark.parametrize('case', ['steady', 'strong_disturbance', 'slow_filter',
+                                  'tension_steps'])
+def test_guard_does_not_trip_on_normal_operation(reduced, limits, case):
+    k600 = k_crit_reduced(reduced, T600)
+    kwargs = {}
+
+    def gain(t):
+        return 0.8 * k600
+
+    def tension(t):
+        return T600
+
+    if case == 'strong_disturbance':
+        kwargs = dict(disturbance_n=5.0, noise_n=2.0)
+    elif case == 'slow_filter':
+        kwargs = dict(filter_hz=1.0)
+    elif case == 'tension_steps':
+        sched = GainSchedule(ScheduleSettings(rise_hold_s=0.2), limits=limits)
+        clock = {'t': 0.0}
+
+        def tension(t):
+            return T800 if 1.0 <= t < 2.5 else T600
+
+        def gain(t):
+            sched.update_tension(tension(t), t)
+            sched.advance(max(t - clock['t'], 0.0))
+            clock['t'] = t
+            return sched.k_applied
+    guard, peak, _ = simulate(reduced, gain, tension, **kwargs)
+    assert not guard.tripped, guard.trip
+    assert peak > 1e-3  # the disturbance is there: about a millimetre of vibration
+
+
+@pytest.mark.parametrize('seed', [1, 2])
+@pytest.mark.parametrize('ratio', [1.1, 1.3])
+def test_guard_trips_on_instability_before_the_magnet(reduced, ratio, seed):
+    """Gain wrong by `ratio` (e.g. tension meter reading high) from t = 1.5 s."""
+    k600 = k_crit_reduced(reduced, T600)
+    guard, peak, final = simulate(reduced, lambda t: (ratio if t > 1.5 else 0.8) * k600,
+                                  seconds=4.5, seed=seed)
+    assert guard.tripped
+    assert guard.trip.time_s > 1.5
+    assert peak < 6.5e-3  # 15 mm to the magnet
+    assert final < peak + 1e-3  # after the cut the loop is stable again
+    assert 'channel' in guard.trip.reason
+
+
+def test_rise_overtaken_by_a_fall_is_ignored(limits):
+    sched = GainSchedule(ScheduleSettings(rise_hold_s=0.0), limits=limits)
+    sched.update_tension(T800, 0.0)
+    kind, tension = sched.observe(T1300, 1.0)
+    assert kind == 'rise'
+    rise_limit = limits.limit(sched.params, tension)  # a worker computes it ...
+    t700 = kgf_to_n(700)
+    assert sched.observe(t700, 1.1)[0] == 'fall'  # ... while the tension falls
+    sched.fall_at_once(t700)
+    sched.apply_limit(rise_limit)  # the late result must not raise the target
+    assert sched.k_target <= 0.8 * k_crit(build_fe_model(StripParameters()), t700)
+    sched.apply_limit(limits.limit(sched.params, t700))
+    assert sched.limit.tension_n == limits.grid(t700)
+
+
+def test_guard_excursion_latches_and_resets():
+    guard = InstabilityGuard(GuardSettings(excursion_limit_m=5e-3))
+    assert guard.update([0.0, 0.001, np.nan, 0.0, 0.0], 0.0) is None
+    trip = guard.update([0.0, 0.0, -0.0051, 0.0, 0.0], 0.001)
+    assert trip is not None and trip.channel == 3 and '5.10 mm' in trip.reason
+    assert guard.update([0.0] * 5, 0.002) is None and guard.tripped  # latched
+    guard.reset()
+    assert not guard.tripped
+
+
+def test_guard_growth_detector_on_synthetic_envelopes():
+    t = np.arange(0, 3.0, DT)
+    grow = 2e-4 * np.exp(1.5 * t) * np.sin(2 * np.pi * 9 * t)
+    guard = InstabilityGuard()
+    trips = [guard.update([g, 0, 0, 0, 0], tk) for tk, g in zip(t, grow)]
+    first = next(k for k, tr in enumerate(trips) if tr is not None)
+    assert 'grew' in trips[first].reason and abs(grow[first]) < 2e-3
+    # a disturbance switched on and building up to a steady level does not trip
+    build = 2e-3 * (1 - np.exp(-t / 0.3)) * np.sin(2 * np.pi * 5 * t)
+    guard = InstabilityGuard()
+    assert all(guard.update([b, 0, 0, 0, 0], tk) is None for tk, b in zip(t, build))
+
+
+def test_guard_restarts_windows_when_time_jumps_back():
+    guard = InstabilityGuard()
+    for k in range(2000):
+        guard.update([1e-3 * 1.001 ** k] + [0.0] * 4, k * DT)
+    guard.update([0.0] * 5, 0.0)
+    assert len(guard._envelopes) == 0
+
+
+def test_guard_settings_validated():
+    for bad in (dict(window_s=0.0), dict(growth_windows=1), dict(trip_gain_fraction=2.0),
+                dict(excursion_limit_m=math.nan)):
+        with pytest.raises(ValueError):
+            GuardSettings(**bad)
