@@ -98,10 +98,15 @@ def _params(args) -> StripParameters:
 
 def _tensions_n(args) -> list[float]:
     if args.tension_n is not None:
-        values = args.tension_n
-    else:
-        values = [t * KGF_TO_N for t in (args.tension_kgf or args.default_tension_kgf)]
-    return [validate_tension(t) for t in values]
+        return [validate_tension(t) for t in args.tension_n]
+    out = []
+    for t in args.tension_kgf or args.default_tension_kgf:
+        try:
+            out.append(validate_tension(t * KGF_TO_N))
+        except ValueError:
+            raise ValueError(f'tension {t!r} kgf is outside the model range '
+                             f'(0.1 to 20000 kgf)') from None
+    return out
 
 
 def _head(tension_n: float) -> dict:
@@ -217,10 +222,13 @@ def main(argv=None) -> int:
     except (_UsageError, ValueError) as exc:
         print(f'strip-model: error: {exc}', file=sys.stderr)
         return 2
-    if args.json:
-        print(json.dumps(results, indent=1))
-    else:
-        _print_table(args.command, results)
+    try:
+        if args.json:
+            print(json.dumps(results, indent=1))
+        else:
+            _print_table(args.command, results)
+    except BrokenPipeError:  # output piped into head & co.
+        sys.stderr.close()
     return 0
 
 

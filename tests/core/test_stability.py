@@ -1,0 +1,86 @@
+"""DC gain matrix (eq. 48, 62) and the PPF stability limit (eqs. 49-50, Table 3)."""
+
+import numpy as np
+import pytest
+
+from strip_model.fem import build_fe_model
+from strip_model.params import StripParameters, kgf_to_n
+from strip_model.stability import (dc_gain, det_margin, det_polynomial, is_stable, k_crit,
+                                   k_crit_equal, loop_gain)
+
+
+@pytest.fixture(scope='module')
+def model():
+    return build_fe_model(StripParameters())
+
+
+def test_eq62_within_two_percent(model, paper):
+    g62 = np.asarray(paper['eq62_dc_gain_600_kgf_m_per_n'])
+    g = dc_gain(model, kgf_to_n(600))
+    np.testing.assert_allclose(g, g62, rtol=0.02)
+    np.testing.assert_allclose(g, g.T, rtol=1e-12)
+    assert np.all(np.linalg.eigvalsh(g) > 0)
+    np.testing.assert_allclose(g, g[::-1, ::-1], rtol=1e-6)  # symmetric layout
+
+
+def test_paper_g_gives_paper_kcrit(paper):
+    g62 = np.asarray(paper['eq62_dc_gain_600_kgf_m_per_n'])
+    calc = paper['table3_kppf_at_instability']['calculation_5_to_20_hz']['600_kgf']
+    assert k_crit_equal(g62) == pytest.approx(calc, rel=1e-3)
+
+
+@pytest.mark.parametrize('tension_kgf', (600, 800, 1300))
+def test_table3_calculated_within_one_percent(model, paper, tension_kgf):
+    calc = paper['table3_kppf_at_instability']['calculation_5_to_20_hz'][f'{tension_kgf}_kgf']
+    assert k_crit(model, kgf_to_n(tension_kgf)) == pytest.approx(calc, rel=0.01)
+
+
+def test_mesh_refinement_converges_toward_table3(paper):
+    calc = paper['table3_kppf_at_instability']['calculation_5_to_20_hz']['600_kgf']
+    errors = []
+    for nx, ny in ((10, 15), (20, 30), (40, 60)):
+        kc = k_crit(build_fe_model(StripParameters(mesh_nx=nx, mesh_ny=ny)), kgf_to_n(600))
+        errors.append(abs(kc - calc) / calc)
+    assert errors[0] > errors[1] > errors[2]
+    assert errors[2] < 0.002
+
+
+def test_kcrit_grows_with_tension(model):
+    values = [k_crit(model, kgf_to_n(t)) for t in (400, 600, 1000, 1500, 2000)]
+    assert np.all(np.diff(values) > 0)
+
+
+def test_det_polynomial_and_det_margin_agree(model):
+    g = dc_gain(model, kgf_to_n(600))
+    alpha = det_polynomial(g)
+    kc = k_crit_equal(g)
+    for k in (0.0, 500.0, 0.5 * kc, kc, 1.3 * kc):
+        poly = 1 - sum(a * k ** (i + 1) for i, a in enumerate(alpha))
+        assert poly == pytest.approx(det_margin(g, k), abs=1e-9)
+    assert det_margin(g, kc) == pytest.approx(0.0, abs=1e-9)
+    assert det_margin(g, 0.99 * kc) > 0 > det_margin(g, 1.01 * kc)
+
+
+def test_unequal_gains(model):
+    g = dc_gain(model, kgf_to_n(600))
+    kc = k_crit_equal(g)
+    assert loop_gain(g, kc) == pytest.approx(1.0, rel=1e-9)
+    assert is_stable(g, 0.99 * kc) and not is_stable(g, 1.01 * kc)
+    # Edge channels see the largest compliance: one edge alone may go above K_crit.
+    gains = np.array([1.0, 0, 0, 0, 0]) * 1.2 * kc
+    assert is_stable(g, gains) == (1.2 * kc * g[0, 0] < 1)
+    with pytest.raises(ValueError):
+        loop_gain(g, [-1, 0, 0, 0, 0])
+
+
+def test_negative_stiffness_lowers_kcrit_by_itself(model):
+    t = kgf_to_n(600)
+    kc = k_crit(model, t)
+    assert k_crit(model, t, extra_stiffness_n_per_m=-563.0) == pytest.approx(kc - 563.0,
+                                                                             rel=1e-9)
+
+
+@pytest.mark.parametrize('tension', (float('nan'), -5.0, 0.0, 1e9))
+def test_bad_tension_rejected(model, tension):
+    with pytest.raises(ValueError, match='tension'):
+        dc_gain(model, tension)
