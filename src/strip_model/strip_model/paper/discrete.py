@@ -1,0 +1,175 @@
+"""Part 7: the discrete controllers of eqs. (64)-(66) against the continuous ones.
+
+PPF forms (``control.ppf_discrete``): ``dc_matched`` (ours: the poles of eq. 65, numerator
+1 + P + Q so H(1) = 1), ``zoh`` (exact ZOH), ``impulse_invariant``, ``paper_eq65`` (the
+printed K_PPF,D).  Integral forms (``control.integral_discrete``): ``backward_euler``,
+``trapezoid``, ``paper_eq66`` (printed, pole at z = -1).  Frequency responses through
+python-control (``control.tf`` with dt); the sampled closed loop (ZOH strip + discrete PPF
+on five channels) gives each PPF form's stability limit, to set beside the continuous
+K_crit.  The scan time is not printed in the paper; 1 ms (the graph's 1 kHz) is ours.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..control import INTEGRAL_FORMS, PPF_FORMS, integral_discrete, ppf_discrete
+from ..params import StripParameters
+from ..plant import zoh_discretize
+from ..stability import k_crit_equal
+from . import context
+
+
+def _tf(num, den, dt):
+    import control as ct
+    # Coefficients in z^-1 of equal length are the same arrays in descending powers of z.
+    n = max(len(num), len(den))
+    num = np.pad(np.asarray(num, dtype=float), (0, n - len(num)))
+    den = np.pad(np.asarray(den, dtype=float), (0, n - len(den)))
+    return ct.tf(num, den, dt)
+
+
+def _response(sys, freqs_hz):
+    return np.asarray(sys(np.exp(2j * np.pi * np.asarray(freqs_hz) * sys.dt))
+                      if sys.dt else sys(2j * np.pi * np.asarray(freqs_hz)))
+
+
+def ppf_transfer(form: str, omega_f: float, dt: float):
+    """python-control TransferFunction of one discrete PPF form (unit gain, eq. 64)."""
+    return _tf(*ppf_discrete(omega_f, context.XI_F, dt, form), dt)
+
+
+def discrete_k_crit(params, tension_kgf, filter_hz, dt, form, k_guess):
+    """Largest equal K_PPF [N/m] with the sampled loop stable (spectral radius < 1)."""
+    import warnings
+
+    from scipy.optimize import brentq
+    from scipy.signal import BadCoefficients, tf2ss
+
+    t = context.tension_n(tension_kgf)
+    red = context.reduced(params, t)
+    a, b, c = context.plant_matrices(red, t)
+    n_act = params.n_actuators
+    ad, bd = zoh_discretize(a, b[:, :n_act], dt)
+    num, den = ppf_discrete(2 * np.pi * filter_hz, context.XI_F, dt, form)
+    with warnings.catch_warnings():  # the leading zero of b0 z^0 is intended
+        warnings.simplefilter('ignore', BadCoefficients)
+        ac, bc, cc, dc = tf2ss(num, den)
+    eye = np.eye(n_act)
+    a_c = np.kron(eye, ac)
+    b_c = np.kron(eye, bc)
+    c_c = np.kron(eye, cc)
+    d_c = np.kron(eye, dc)
+
+    def radius(k):
+        top = np.hstack([ad + k * bd @ d_c @ c, k * bd @ c_c])
+        bottom = np.hstack([b_c @ c, a_c])
+        return float(np.abs(np.linalg.eigvals(np.vstack([top, bottom]))).max()) - 1.0
+
+    if radius(0.0) >= 0:
+        raise ValueError('sampled open loop is not stable')
+    hi = 1.05 * k_guess
+    while radius(hi) < 0:
+        hi *= 2
+        if hi > 1e9:
+            raise ValueError('no stability limit found')
+    lo = 0.0
+    for k in np.linspace(0.0, hi, 41)[1:]:
+        if radius(k) >= 0:
+            hi = k
+            break
+        lo = k
+    return float(brentq(radius, lo, hi, xtol=1e-6 * k_guess))
+
+
+def run(params: StripParameters = StripParameters(), dt: float = 1e-3,
+        filters_hz=(5.0, 20.0), k_int: float = 10.0, tension_kgf: float = 600.0,
+        n_freq: int = 300, closed_loop: bool = True, progress: bool = False) -> dict:
+    """Discrete vs continuous responses, DC gains, the eq. (65)/(66) findings, and the
+    sampled-loop stability limit of each PPF form at the first filter frequency."""
+    if not np.isfinite(dt) or not 1e-5 <= dt <= 0.02:
+        raise ValueError(f'scan time must be in [1e-5, 0.02] s, got {dt!r}')
+    for f in filters_hz:
+        if not np.isfinite(f) or not 0 < f < 0.25 / dt:
+            raise ValueError(f'filter frequency must be in (0, {0.25 / dt:g}) Hz, got {f!r}')
+    if not np.isfinite(k_int) or k_int <= 0:
+        raise ValueError(f'K_int must be positive, got {k_int!r}')
+    import control as ct
+
+    nyquist = 0.5 / dt
+    freqs = np.logspace(-2, np.log10(0.999 * nyquist), n_freq)
+    out = {'dt_s': dt, 'nyquist_hz': nyquist, 'freqs_hz': freqs.tolist(), 'ppf': [],
+           'integral': None, 'k_int': k_int}
+    for f in filters_hz:
+        wf = 2 * np.pi * f
+        cont = ct.tf([wf * wf], [1.0, 2 * context.XI_F * wf, wf * wf])
+        h_c = _response(cont, freqs)
+        block = {'filter_hz': float(f), 'continuous_db': (20 * np.log10(np.abs(h_c))).tolist(),
+                 'continuous_phase_deg': np.degrees(np.angle(h_c)).tolist(), 'forms': []}
+        for form in PPF_FORMS:
+            sys = ppf_transfer(form, wf, dt)
+            h = _response(sys, freqs)
+            pts = np.array([1.0, f, 50.0])
+            hc_p, hd_p = _response(cont, pts), _response(sys, pts)
+            block['forms'].append({
+                'form': form, 'num': np.ravel(sys.num[0][0]).tolist(),
+                'den': np.ravel(sys.den[0][0]).tolist(),
+                'dc_gain': float(np.real(sys.dcgain())),
+                'db': (20 * np.log10(np.abs(h))).tolist(),
+                'phase_deg': np.degrees(np.angle(h)).tolist(),
+                'gain_ratio_at_1_f_50_hz': (np.abs(hd_p) / np.abs(hc_p)).tolist(),
+                'phase_error_deg_at_1_f_50_hz':
+                    np.degrees(np.angle(hd_p / hc_p)).tolist()})
+        p, q = ppf_poles_for(wf, dt)
+        printed = dict(zip(PPF_FORMS, block['forms']))['paper_eq65']
+        block['eq65_finding'] = {
+            'P': p, 'Q': q, 'printed_dc_gain': printed['dc_gain'],
+            'printed_dc_gain_times_dt': printed['dc_gain'] * dt,
+            'inverse_dt': 1.0 / dt}
+        out['ppf'].append(block)
+    integ = {'continuous_db': (20 * np.log10(k_int / (2 * np.pi * freqs))).tolist(),
+             'forms': []}
+    for form in INTEGRAL_FORMS:
+        num, den = integral_discrete(k_int, dt, form)
+        sys = _tf(num, den, dt)
+        h = _response(sys, freqs)
+        poles = np.roots(den)
+        integ['forms'].append({
+            'form': form, 'poles_z': [[float(z.real), float(z.imag)] for z in poles],
+            'db': (20 * np.log10(np.abs(h))).tolist(),
+            'phase_deg': np.degrees(np.angle(h)).tolist(),
+            'gain_at_1e-2_hz': float(np.abs(h[0])),
+            'continuous_gain_at_1e-2_hz': float(k_int / (2 * np.pi * freqs[0])),
+            'gain_near_nyquist': float(np.abs(h[-1])),
+            'dc_gain': (None if np.any(np.isclose(poles, 1.0))
+                        else float(np.real(np.polyval(num[::-1], 1.0)
+                                           / np.polyval(den[::-1], 1.0))))})
+    out['integral'] = integ
+    if closed_loop:
+        t = context.tension_n(tension_kgf)
+        kc = k_crit_equal(context.reduced(params, t).dc_gain(t))
+        f0 = filters_hz[0]
+        limits = []
+        for form in context.progress(PPF_FORMS, progress, 'sampled loop K_crit'):
+            guess = kc if form != 'paper_eq65' else kc * dt
+            kd = discrete_k_crit(params, tension_kgf, f0, dt, form, guess)
+            limits.append({'form': form, 'k_crit_n_per_m': kd,
+                           'rel_to_continuous': (kd - kc) / kc})
+        out['sampled_loop'] = {'tension_kgf': float(tension_kgf), 'filter_hz': float(f0),
+                               'continuous_k_crit_n_per_m': kc, 'forms': limits}
+    return out
+
+
+def ppf_poles_for(omega_f, dt):
+    from ..control import ppf_poles
+    return ppf_poles(omega_f, context.XI_F, dt)
+
+
+def summary(result: dict) -> dict:
+    s = {k: v for k, v in result.items() if k not in ('freqs_hz', 'ppf', 'integral')}
+    s['ppf'] = [{'filter_hz': b['filter_hz'], 'eq65_finding': b['eq65_finding'],
+                 'forms': [{k: v for k, v in f.items() if k not in ('db', 'phase_deg')}
+                           for f in b['forms']]} for b in result['ppf']]
+    s['integral'] = [{k: v for k, v in f.items() if k not in ('db', 'phase_deg')}
+                     for f in result['integral']['forms']]
+    return s

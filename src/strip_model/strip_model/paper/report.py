@@ -1,0 +1,433 @@
+"""The Markdown report: every part run, its figures and CSV files written, ours beside
+the paper's numbers, with what matches, what differs, and the choices made."""
+
+from __future__ import annotations
+
+import json
+import platform
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from ..params import StripParameters
+from . import closedloop, compliance, csvout, dcgain, discrete, figures, modes, vibration
+
+
+@dataclass(frozen=True)
+class Part:
+    """One analysis: run(**options) -> result, summary, figures, CSV, report section."""
+
+    name: str
+    title: str
+    run: Callable
+    summary: Callable
+    figures: Callable
+    csv: Callable
+    section: Callable
+
+
+def _pct(x) -> str:
+    return f'{100 * x:+.2f} %'
+
+
+def _fig(names) -> str:
+    names = names if isinstance(names, list) else [names]
+    return '\n'.join(f'![{n}]({n})' for n in names) + '\n'
+
+
+def section_modes(res, figs, csvs) -> str:
+    lines = ['## 1. Natural frequencies and mode shapes (Table 2, Fig. 5)\n',
+             'Undamped modes of our FE model (Bogner-Fox-Schmit plate, 20 x 30 elements, '
+             'clamped at both rollers, Poisson-restrained prestress). Table 2 lists the modes '
+             'the actuator row sees, so each row is paired with the nearest mode whose '
+             'largest sensor amplitude is at least 5 % of its peak. Labels (nx, my): nodal '
+             'lines along / across the strip.\n']
+    for b in res['tensions']:
+        if not b['table2']:
+            continue
+        lines.append(f"\n**{b['tension_kgf']:.0f} kgf** (largest error outside misprints: "
+                     f"{100 * b['max_abs_rel_error']:.2f} %)\n")
+        lines.append('| row | paper [Hz] | paper label | ours [Hz] | our label | error |')
+        lines.append('|---|---|---|---|---|---|')
+        for r in b['table2']:
+            note = ' (misprint)' if r['misprint'] else ''
+            lines.append(f"| {r['row']} | {r['paper_hz']:.4f} | ({r['paper_label'][0]},"
+                         f"{r['paper_label'][1]}) | {r['ours_hz']:.4f} | ({r['ours_label'][0]},"
+                         f"{r['ours_label'][1]}) | {_pct(r['rel_error'])}{note} |")
+    lines.append('\n' + _fig(figs))
+    lines.append(
+        '**What matches, what differs.** Every frequency of Table 2 is reproduced within '
+        '1 % except row 9 at 600 kgf (37.0351 Hz): no mode of the strip lies within 3 % of '
+        'it, and its value repeats the 800 kgf row, so we read it as a misprint. The labels '
+        'differ: the paper labels rows 3, 5, 6 as modes with one nodal line across the '
+        'strip (my = 1), which have a nodal line at the actuator row and cannot appear in '
+        'a table of controllable modes; our modes at those frequencies have nodal lines '
+        'along the strip (nx = 2, 3) or two across (my = 2). The paper itself says the my = 1 '
+        'modes cannot be controlled; they are the unfilled circles in the frequency plot. '
+        'Fig. 5 shows our first six eigenmodes, including those unseen modes.\n')
+    lines.append(f"Data: {', '.join(csvs)}.\n")
+    return '\n'.join(lines)
+
+
+def section_compliance(res, figs, csvs) -> str:
+    return '\n'.join([
+        '## 2. Compliance of the full and the reduced model (Figs. 6 and 8)\n',
+        f"Input {res['input']} (edge actuator) to outputs 1-5 at {res['tension_kgf']:.0f} kgf, "
+        f"Rayleigh damping D = beta K with beta = {res['beta_s']:g} s (section 2.5). Full "
+        f"model: {res['full_dof']} free DOFs, evaluated exactly by the complete modal sum "
+        '(stiffness-proportional damping is diagonalized by the undamped modes). Reduced: '
+        f"q = {res['q']} Krylov vectors per input (eqs. 14-20), {res['reduced_order']} "
+        'states in all.\n',
+        '| quantity | value |', '|---|---|',
+        f"| largest deviation anywhere, 0-{res['freqs_hz'][-1]:g} Hz | "
+        f"{res['max_deviation_db']:.3f} dB at {res['max_deviation_at_hz']:.2f} Hz, output "
+        f"{res['max_deviation_output']} |",
+        f"| largest deviation within 20 dB of each channel's peak | "
+        f"{res['max_deviation_near_peaks_db']:.2e} dB at "
+        f"{res['max_deviation_near_peaks_at_hz']:.2f} Hz, output "
+        f"{res['max_deviation_near_peaks_output']} |",
+        f"| DC gain y1/u1, full / reduced [m/N] | {res['dc_gain_full_m_per_n'][0]:.6e} / "
+        f"{res['dc_gain_reduced_m_per_n'][0]:.6e} |", '',
+        _fig(figs),
+        '**What matches, what differs.** As in Fig. 8 the two curves lie on top of each other '
+        'over the whole 0-50 Hz band; u1 acts most on the collocated y1 (Fig. 6). The only '
+        'visible differences are at the bottom of deep anti-resonance notches of the far '
+        'outputs, where a tiny absolute error is a large ratio; near the resonances the '
+        'models agree to round-off. The paper gives no numbers for these figures, so the '
+        'comparison is of shape: peaks at the Table 2 frequencies of the modes seen by '
+        'actuator 1.\n',
+        f"Data: {', '.join(csvs)}.\n"])
+
+
+def section_dcgain(res, figs, csvs) -> str:
+    g = np.array(res['g_m_per_n']) * 1e3
+    lines = ['## 3. DC gain, det(I - K g) and K_crit against tension (eq. 62, Fig. 12, '
+             'Table 3)\n',
+             f"g = C K(T)^-1 B at {res['tension_kgf']:.0f} kgf, in 1e-3 m/N (eq. 48); in "
+             'brackets the relative error against eq. (62):\n',
+             '| | u1 | u2 | u3 | u4 | u5 |', '|---|---|---|---|---|---|']
+    rel = np.array(res['eq62']['rel_error']) if 'eq62' in res else None
+    for i in range(g.shape[0]):
+        cells = [f'{g[i, j]:.4f}' + (f' ({100 * rel[i, j]:+.2f} %)' if rel is not None else '')
+                 for j in range(g.shape[1])]
+        lines.append(f'| y{i + 1} | ' + ' | '.join(cells) + ' |')
+    if 'eq62' in res:
+        lines.append(f"\nLargest entry error: {100 * res['eq62']['max_abs_rel_error']:.2f} %. "
+                     f"K_crit from the paper's printed g: "
+                     f"{res['eq62']['k_crit_of_paper_g']:.1f} N/m (paper: 2491.5, the "
+                     'difference is the 4-digit rounding of eq. 62); from ours: '
+                     f"{res['k_crit_n_per_m']:.1f} N/m.\n")
+    lines += ['\n**Table 3** (K_PPF at instability [N/m]):\n',
+              '| tension | ours | paper, calculated | error | experiments (5/10/15/20/30 Hz) '
+              '| experiment mean vs ours |', '|---|---|---|---|---|---|']
+    for r in res['table3']:
+        ex = '/'.join(str(v) for v in r['experiments'].values())
+        lines.append(f"| {r['tension_kgf']:.0f} kgf | {r['ours_n_per_m']:.1f} | "
+                     f"{r['paper_calculated']} | {_pct(r['rel_error'])} | {ex} | "
+                     f"{_pct((r['experiment_mean'] - r['ours_n_per_m']) / r['ours_n_per_m'])} |")
+    cv = res['k_crit_curve']
+    lines += ['', _fig(figs),
+              '**What matches, what differs.** g is symmetric, positive definite and '
+              'centro-symmetric like eq. (62), every entry within 1 %; det(I - K g) falls '
+              'from 1 and first crosses zero at K_crit = 1/lambda_max(g), the smallest root '
+              'of eq. (50), at all three tensions (Fig. 12). Our K_crit is 0.3-0.5 % above '
+              "the paper's calculated row: our strip is very slightly stiffer (Table 2 "
+              'frequencies 0.01-0.05 % high at the first modes, where most of g lives). The '
+              'experiments scatter by -8 to +5 % around the calculation, as in the paper; they '
+              "lie below it at 1300 kgf for every filter frequency, which the magnets' "
+              'negative stiffness (left out here as in the paper) would explain. The curve '
+              f"rises from {cv['k_crit_n_per_m'][0]:.0f} N/m at {cv['tension_kgf'][0]:.0f} kgf "
+              f"to {cv['k_crit_n_per_m'][-1]:.0f} N/m at {cv['tension_kgf'][-1]:.0f} kgf, "
+              'close to linear in the tension (the membrane stiffness dominates bending).\n',
+              f"Data: {', '.join(csvs)}.\n"]
+    return '\n'.join(lines)
+
+
+def section_root_locus(res, figs, csvs) -> str:
+    lines = ['## 4. Root locus with PPF and integral control (Fig. 13)\n',
+             f"Closed loop of eq. (59) at {res['tension_kgf']:.0f} kgf: the reduced strip "
+             '(5 blocks x 16 vectors, 160 states) with five PPF filters '
+             f"(w_f = 2 pi {res['filter_hz']:g} rad/s, xi_f = 0.7, u = K_PPF p) and "
+             f"integrators u_int' = -K_int y, K_int = {res['k_int']:g} N/(m s); all five "
+             'gains equal. The crossing gain is solved to 1e-6 N/m on the largest real part '
+             'of the eigenvalues (Brent).\n',
+             '| quantity | ours | paper |', '|---|---|---|',
+             f"| K_PPF where the roots cross | {res['k_cross_n_per_m']:.3f} N/m | "
+             f"{res['paper_k_cross_n_per_m']} N/m ({_pct(res['rel_error_vs_paper'])}) |",
+             f"| K_crit from the DC gain (eq. 50), same reduced model | "
+             f"{res['k_crit_dc_n_per_m']:.3f} N/m | 2491.5 N/m |",
+             f"| crossing root | {res['crossing_root'][0]:.1e} +/- "
+             f"{res['crossing_root'][1]:.4f}j 1/s | near the origin |", '',
+             'Crossing against the filter frequency (same K_int):\n',
+             '| w_f / 2 pi [Hz] | K_PPF at crossing [N/m] | vs DC K_crit | crossing '
+             'frequency [rad/s] |', '|---|---|---|---|']
+    for c in res['filter_check']:
+        lines.append(f"| {c['filter_hz']:g} | {c['k_cross_n_per_m']:.3f} | "
+                     f"{_pct(c['rel_to_dc_k_crit'])} | {c['crossing_root'][1]:.4f} |")
+    lines += ['', _fig(figs),
+              '**What matches, what differs.** As in Fig. 13(a) the roots leaving the PPF '
+              'poles travel left and down toward the real axis; as in Fig. 13(b) the '
+              'integrator roots start at -K_int lambda_i(g) on the negative real axis, meet '
+              'roots coming from the PPF loop, turn into a complex pair and cross the '
+              'imaginary axis at a low frequency (well under 1 rad/s), just below the DC '
+              f"limit: {res['k_cross_n_per_m']:.2f} N/m against {res['k_crit_dc_n_per_m']:.2f} "
+              'N/m, the same 0.3 % above the paper as our K_crit. The filter frequency does '
+              f"not move the crossing to within {100 * res['filter_check_spread_rel']:.3f} % "
+              f"({res['filter_check_spread_n_per_m']:.2f} N/m over 1-30 Hz): without the "
+              'integrator it does not move it at all (the limit is the DC condition), and '
+              'the small integrator shifts it by amounts that grow with w_f. The loop is the '
+              "paper's non-minimal block form of eq. (17): each physical mode appears once "
+              'per input block, and the copies that no actuator combination reaches keep '
+              'their open-loop eigenvalues (the points that do not move in the locus).\n',
+              f"Data: {', '.join(csvs)}.\n"]
+    return '\n'.join(lines)
+
+
+def section_threshold(res, figs, csvs) -> str:
+    si, mm = res['readings']['si'], res['readings']['mm']
+    p = res['paper']
+    th = si['thresholds_n_per_m']
+    lines = ['## 5. Stability threshold against K_int (Fig. 11)\n',
+             f"Threshold K_PPF (first crossing of the closed loop of part 4) at "
+             f"{res['tension_kgf']:.0f} kgf, w_f = 2 pi {res['filter_hz']:g} rad/s, for "
+             f"K_int = {', '.join(f'{k:g}' for k in res['kint'])}.\n",
+             '| quantity | ours | paper |', '|---|---|---|',
+             f"| slope dK_PPF/dK_int | {res['slope_si']:.6f} | {p['slope']} quoted; "
+             f"{p['slope_implied_by_endpoints']:.6f} from its end points |",
+             f"| threshold at K_int = 0 | {th[0]:.3f} N/m | {p['k_at_0']} N/m |",
+             f"| threshold at K_int = {res['kint'][-1]:g} | "
+             + (f'{th[-1]:.3f} N/m' if th[-1] is not None else 'unstable') +
+             f" | {p['k_at_77']} N/m |",
+             f"| change over 0-77 | {th[-1] - th[0]:.3f} N/m | "
+             f"{p['k_at_77'] - p['k_at_0']:.1f} N/m |",
+             f"| largest residual of the straight-line fit | {si['fit']['max_residual']:.1e} "
+             'N/m | |', '',
+             'Other filter frequencies (slope from the end points):\n',
+             '| w_f / 2 pi [Hz] | slope [N/m per unit K_int] |', '|---|---|']
+    for o in res['other_filters']:
+        lines.append(f"| {o['filter_hz']:g} | {o['slope']:.6f} |")
+    mm_text = ('no K_int of the grid above 0 leaves any K_PPF stable' if
+               mm['stable_kint_max'] in (None, 0.0) else
+               f"stable only up to K_int = {mm['stable_kint_max']:g}")
+    lines += ['', _fig(figs),
+              '**Units of K_int, and what matches.** With y in metres and u in newtons '
+              '(K_int in N/(m s)) the threshold falls on a straight line with slope '
+              f"{res['slope_si']:.6f} N/m per unit K_int: "
+              f"{_pct(res['rel_error_slope_vs_quoted'])} from the quoted -0.006944, and "
+              f"{_pct(res['slope_si'] / p['slope_implied_by_endpoints'] - 1)}"
+              " from the -0.5/77 = -0.006494 that the paper's own end points (2491.5 -> 2491.0) "
+              'give; the quoted figure looks like a transposition of 0.006494. Reading K_int '
+              f"in N/(mm s) (y in mm, 1000x the loop gain) {mm_text}: the integrator alone "
+              "destabilizes the strip, so that reading cannot be the paper's. We use "
+              'N/(m s) everywhere. The slope changes sign with w_f (positive at 5 Hz, '
+              'steeper at 20 Hz); the paper does not state the w_f of Fig. 11, and 10 Hz '
+              '(that of Fig. 13) reproduces its slope.\n',
+              f"Data: {', '.join(csvs)}.\n"]
+    return '\n'.join(lines)
+
+
+def section_vibration(res, figs, csvs) -> str:
+    lines = ['## 6. Vibration against K_PPF / K_crit (Fig. 14)\n',
+             f"Disturbance F_d = sin(2 pi {res['f_d_hz']:g} t) N (eq. 63) at "
+             f"{res['tension_kgf']:.0f} kgf, PPF only (K_int = {res['k_int']:g}, as in "
+             'section 4.3). The paper does not say where F_d enters; we compute three '
+             'entries: **all** (1 N at each of the five actuator points, in phase: the '
+             'inputs of the G(s) the paper simulated; our default), **actuator_1** (1 N at '
+             'the edge actuator only) and **uniform** (a pressure over the whole span, 1 N '
+             'in total, an extra Krylov input). "Magnitude of vibration" is our steady-state '
+             'displacement amplitude at the sensors, the largest of the five channels, from '
+             'the closed-loop frequency response at 5 Hz.\n',
+             '| w_f / 2 pi | amplitude at K = 0 (all) | best K_PPF/K_crit (all) | best / open '
+             'loop: all | actuator_1 | uniform |', '|---|---|---|---|---|---|']
+    ol = res['open_loop_max_m']
+    for c in res['curves']:
+        lines.append(f"| {c['filter_hz']:g} Hz | {ol['all'] * 1e3:.3f} mm | "
+                     f"{c['all']['min_ratio']:.3f} | {c['all']['min_relative']:.3f} | "
+                     f"{c['actuator_1']['min_relative']:.3f} | "
+                     f"{c['uniform']['min_relative']:.3f} |")
+    lines += ['', 'Time-simulation check (ZOH strip at dt = '
+              f"{res['dt_s'] * 1e3:g} ms, discrete DC-matched PPF of eq. 64 in "
+              '`control.ChannelController`, amplitude fitted over the last 2 s):\n',
+              '| w_f / 2 pi | K_PPF/K_crit | simulated | frequency response | difference |',
+              '|---|---|---|---|---|']
+    for s in res['time_checks']:
+        lines.append(f"| {s['filter_hz']:g} Hz | {s['ratio']:g} | "
+                     f"{s['simulated_max_m'] * 1e3:.4f} mm | "
+                     f"{s['frequency_response_max_m'] * 1e3:.4f} mm | "
+                     f"{_pct(s['rel_difference'])} |")
+    c20 = [c for c in res['curves'] if c['filter_hz'] == 20.0]
+    rise = ''
+    if c20:
+        amp20 = np.array(c20[0]['all']['relative_to_open_loop'])
+        rise = (f" At 20 Hz the amplitude rises to {amp20.max():.2f} x the open loop "
+                f"(at K/K_crit = {res['ratios'][int(np.argmax(amp20))]:.2f}) before it "
+                'falls again.')
+    lines += ['', _fig(figs),
+              '**What matches, what differs.** The ordering of Fig. 14 holds: a 1 Hz filter '
+              'barely helps (its output is small at 5 Hz), the 5 Hz filter (matched to the '
+              'disturbance) does best, 10 Hz helps less than 5 Hz, and 20 Hz makes things '
+              'worse before it helps: the 20 Hz filter adds almost no phase at 5 Hz, so '
+              'the positive position feedback acts as a negative stiffness there, lowering '
+              'the first natural frequency toward the disturbance.' + rise + ' The paper '
+              'says 10 Hz performs almost like 5 Hz; ours is clearly weaker at 10 Hz, which '
+              "depends on how strongly the strip's own damping is modelled (beta only, no "
+              'air damping). The paper shows no numbers on the y axis, so only the shapes '
+              'are compared. The entry matters for the size of the effect: a load at one '
+              'edge actuator or a uniform pressure gives a different distribution over the '
+              'channels, but the same ordering of the filter frequencies. The time '
+              'simulation agrees with the frequency response within '
+              f"{100 * res['max_abs_rel_difference']:.1f} %; the difference is the sampled "
+              "loop's extra delay (ZOH plus the filter's one-sample numerator), which grows "
+              'with the gain. K_crit is the same for every filter frequency: every curve is '
+              'stable up to K/K_crit = 1.\n',
+              f"Data: {', '.join(csvs)}.\n"]
+    return '\n'.join(lines)
+
+
+def section_discrete(res, figs, csvs) -> str:
+    blk = res['ppf'][0]
+    find = blk['eq65_finding']
+    lines = ['## 7. Discrete controllers (eqs. 64-66) against the continuous ones\n',
+             f"Scan time T = {res['dt_s'] * 1e3:g} ms (not printed in the paper; the DSP "
+             'loop of our graph runs at 1 kHz). PPF forms: **dc_matched** (ours: the poles '
+             'of eq. 65, numerator b1 = 1 + P + Q so H(1) = 1), **zoh** (exact zero-order '
+             'hold), **impulse_invariant** and **paper_eq65** (the printed K_PPF,D).\n',
+             f"PPF, w_f = 2 pi {blk['filter_hz']:g} rad/s:\n",
+             '| form | DC gain | gain ratio at 1 / w_f / 50 Hz | phase error at 1 / w_f / 50 Hz '
+             '[deg] |', '|---|---|---|---|']
+    for f in blk['forms']:
+        gr = ' / '.join(f'{v:.4f}' for v in f['gain_ratio_at_1_f_50_hz'])
+        ph = ' / '.join(f'{v:+.3f}' for v in f['phase_error_deg_at_1_f_50_hz'])
+        lines.append(f"| {f['form']} | {f['dc_gain']:.6g} | {gr} | {ph} |")
+    lines += ['', 'Integral controller, K_int = ' f"{res['k_int']:g} N/(m s):\n",
+              '| form | poles (z) | gain at 0.01 Hz (continuous: '
+              f"{res['integral']['forms'][0]['continuous_gain_at_1e-2_hz']:.2f}) | gain near "
+              'Nyquist | DC gain |', '|---|---|---|---|---|']
+    for f in res['integral']['forms']:
+        poles = ', '.join(f'{z[0]:+g}' for z in f['poles_z'])
+        dc = 'infinite (integrator)' if f['dc_gain'] is None else f"{f['dc_gain']:.4g}"
+        lines.append(f"| {f['form']} | {poles} | {f['gain_at_1e-2_hz']:.4g} | "
+                     f"{f['gain_near_nyquist']:.4g} | {dc} |")
+    if 'sampled_loop' in res:
+        sl = res['sampled_loop']
+        lines += ['', f"Stability limit of the sampled loop (ZOH strip at T, five discrete "
+                  f"PPF channels, w_f = 2 pi {sl['filter_hz']:g} rad/s, "
+                  f"{sl['tension_kgf']:.0f} kgf; continuous K_crit "
+                  f"{sl['continuous_k_crit_n_per_m']:.3f} N/m):\n",
+                  '| form | K_PPF limit [N/m] | vs continuous |', '|---|---|---|']
+        for f in sl['forms']:
+            lines.append(f"| {f['form']} | {f['k_crit_n_per_m']:.4f} | "
+                         f"{_pct(f['rel_to_continuous'])} |")
+    lines += ['', _fig(figs),
+              '**Finding on eq. (65).** The poles P, Q of eq. (65) are right: they are the '
+              'exact images e^{s T} of the continuous poles, and every form shares them. The '
+              f"printed gain is not: its DC gain is {find['printed_dc_gain']:.1f} at "
+              f"T = {res['dt_s'] * 1e3:g} ms (1/T = {find['inverse_dt']:.0f}); times T it is "
+              f"{find['printed_dc_gain_times_dt']:.4f}. K_PPF,D lacks a factor T (it has units "
+              'of 1/s) and uses Q where impulse invariance has sqrt(Q). Implemented as '
+              'printed with K_PPF in N/m, the loop goes unstable at about K_crit/1000, '
+              'so the experiments of Table 3 (2421-5265, close to the calculation) cannot '
+              'have used the printed formula: the DSP code must have had the scan time in '
+              'it. Our dc_matched form keeps the DC gain exactly 1 and its stability limit '
+              'equals the continuous K_crit to 1e-7, because the limit is a DC property. '
+              '**Eq. (66)** as printed, -K_int T/(1 + z^-1), has its pole at z = -1: no '
+              'integral action (finite DC gain -K_int T/2, so no zero steady-state error) '
+              'and an undamped Nyquist-frequency mode; the integrator is -K_int T/(1 - '
+              'z^-1) (backward Euler), which matches -K_int/s at low frequency.\n',
+              f"Data: {', '.join(csvs)}.\n"]
+    return '\n'.join(lines)
+
+
+PARTS = {
+    'modes': Part('modes', 'Natural frequencies and mode shapes', modes.run, modes.summary,
+                  lambda r, o: [figures.frequencies(r, o), figures.mode_shapes(r, o)],
+                  csvout.modes, section_modes),
+    'compliance': Part('compliance', 'Compliance full vs reduced', compliance.run,
+                       compliance.summary, figures.compliance, csvout.compliance,
+                       section_compliance),
+    'dc-gain': Part('dc-gain', 'DC gain, det, K_crit', dcgain.run, dcgain.summary,
+                    lambda r, o: [figures.det_curve(r, o), figures.k_crit_curve(r, o)],
+                    csvout.dcgain, section_dcgain),
+    'root-locus': Part('root-locus', 'Root locus', closedloop.run_root_locus,
+                       closedloop.root_locus_summary, figures.root_locus, csvout.root_locus,
+                       section_root_locus),
+    'threshold': Part('threshold', 'Threshold vs K_int', closedloop.run_threshold,
+                      lambda r: r, figures.threshold, csvout.threshold, section_threshold),
+    'vibration': Part('vibration', 'Vibration vs K_PPF', vibration.run, vibration.summary,
+                      figures.vibration, csvout.vibration, section_vibration),
+    'discrete': Part('discrete', 'Discrete controllers', discrete.run, discrete.summary,
+                     figures.discrete, csvout.discrete, section_discrete),
+}
+
+
+def write_part(part: Part, result: dict, out: Path) -> str:
+    """Figures and CSV of one part into out; returns its Markdown section."""
+    out.mkdir(parents=True, exist_ok=True)
+    figs = part.figures(result, out)
+    csvs = part.csv(result, out)
+    return part.section(result, figs, csvs)
+
+
+HEADER = """# Jung et al. (2013) regenerated from our strip model
+
+Generated by `strip-analyze report` in {seconds:.1f} s on {machine}. Every number of the
+paper (ISIJ Int. 53(5) 854-865) sits beside ours; figures are PNG, curves are CSV in this
+folder, all numbers also in `results.json`. Units SI: K_PPF in N/m (force per metre of
+filtered displacement), g in m/N, K_int in N/(m s); tensions in kgf as in the paper.
+
+Model: {params}. Reduced model: Krylov, q = 16 vectors per input, Rayleigh beta = 0.001 s.
+
+Choices where the paper is silent (each shown with its effect in its part):
+- Table 2 is paired with modes seen at the actuator row (part 1).
+- K_int is in N/(m s) with y in m: it reproduces the paper's Fig. 11 slope; N/(mm s) does
+  not (part 5).
+- PPF feedback is positive, u = +K_PPF p; the integral loop negative, u_int' = -K_int y.
+- Fig. 14's disturbance enters at all five actuators (1 N each); one actuator and a
+  uniform pressure are shown too. Magnitude = largest steady-state sensor amplitude (part 6).
+- Scan time 1 ms; our discrete PPF is DC-matched (part 7).
+
+Contents: {contents}
+"""
+
+
+def run_all(params: StripParameters, out: Path, progress: bool = False, options=None,
+            log=None) -> dict:
+    """Run every part, write figures, CSV, results.json and report.md into out."""
+    options = options or {}
+    out.mkdir(parents=True, exist_ok=True)
+    start = time.monotonic()
+    results, sections, timings = {}, [], {}
+    for name, part in PARTS.items():
+        t0 = time.monotonic()
+        result = part.run(params=params, progress=progress, **options.get(name, {}))
+        results[name] = result
+        sections.append(write_part(part, result, out))
+        timings[name] = time.monotonic() - t0
+        if log:
+            log(f'{name}: {timings[name]:.1f} s')
+    seconds = time.monotonic() - start
+    machine = f'{platform.node()} ({platform.machine()}, {platform.python_version()})'
+    p = params
+    text = HEADER.format(
+        seconds=seconds, machine=machine,
+        params=(f'{p.width_m:g} x {p.length_m:g} m, {p.thickness_m * 1e3:g} mm, E = '
+                f'{p.youngs_modulus_pa:.3g} Pa, nu = {p.poisson_ratio:g}, rho = '
+                f'{p.density_kg_m3:g} kg/m3, mesh {p.mesh_nx} x {p.mesh_ny}, prestress '
+                f'{p.prestress}'),
+        contents=', '.join(f'{i + 1}. {part.title}' for i, part in enumerate(PARTS.values())))
+    (out / 'report.md').write_text(text + '\n' + '\n'.join(sections))
+    summaries = {name: PARTS[name].summary(r) for name, r in results.items()}
+    summaries['timings_s'] = timings | {'total': seconds}
+    (out / 'results.json').write_text(json.dumps(summaries, indent=1, default=_json_default))
+    return summaries
+
+
+def _json_default(value):
+    if isinstance(value, (np.floating, np.integer)):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f'not JSON serializable: {type(value).__name__}')
