@@ -210,21 +210,26 @@ def detect_phases(a: Analysis, window_s, scenario=None):
     gain = _step_series(a.k_ppf, tw)
     faults = sorted(t for t, level, _, msg in a.events if level >= 2 and 'contact' in msg.lower())
     bounds = set()
-    bounds.update(tw[1:][np.diff(control.astype(int)) != 0])
-    bounds.update(_change_points(tw, tension, TENSION_STEP))
-    bounds.update(_change_points(tw, gain, GAIN_STEP))
+    # the control state is judged over the window ending at tw: it switched half a
+    # window earlier
+    bounds.update(tw[1:][np.diff(control.astype(int)) != 0] - 0.5 * window_s)
+    bounds.update(_change_points([p[0] for p in a.tension], [p[1] for p in a.tension],
+                                 TENSION_STEP))
+    bounds.update(_change_points([p[0] for p in a.k_ppf], [p[1] for p in a.k_ppf],
+                                 GAIN_STEP))
     bounds.update(f for f in faults[:1])
     starts = []
-    for b in [t_start] + sorted(float(b) for b in bounds):
+    for b in [t_start] + sorted(float(b) for b in bounds if t_start < b < t_end):
         if starts and b - starts[-1][0] < 2 * window_s:
             continue
         starts.append((b, ''))
     phases = []
     for i, (s, name) in enumerate(starts):
         e = starts[i + 1][0] if i + 1 < len(starts) else t_end
-        sel = (tw >= s + _settle_s(e - s, window_s)) & (tw <= e)
+        # windows wholly inside the settled part of the phase
+        sel = (tw - window_s >= s + _settle_s(e - s, window_s) - window_s) & (tw < e)
         if not sel.any():
-            sel = (tw >= s) & (tw <= e)
+            sel = (tw >= s) & (tw < e)
         on = bool(np.mean(control[sel]) > 0.5) if sel.any() else False
         ph = Phase(name, s, e, on)
         ph.tension_n = float(np.nanmedian(tension[sel])) if sel.any() and np.isfinite(
