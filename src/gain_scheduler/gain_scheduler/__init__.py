@@ -1,0 +1,1 @@
+"""Gain scheduler and instability guard node (see docs/scheduler.md)."""

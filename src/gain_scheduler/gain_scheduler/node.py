@@ -1,0 +1,496 @@
+"""ROS 2 node: online PPF gain limit from the strip model, and the instability guard.
+
+On each tension (and coil) change it computes g(T) and K_crit(T) (eqs. 48-50) with the
+core and sets ``k_ppf = margin (K_crit - k_neg)`` on every controller node through their
+parameter services; the rules are strip_model.schedule.GainSchedule.  The guard
+(strip_model.schedule.InstabilityGuard) watches /strip/gaps and cuts the gain when it
+sees a loop going unstable.  Interface: docs/scheduler.md.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import (
+    FloatingPointRange,
+    IntegerRange,
+    ParameterDescriptor,
+    ParameterType,
+    SetParametersResult,
+)
+from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import ParameterException
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64, Float64MultiArray
+from std_srvs.srv import Trigger
+from strip_model.actuator import electromagnet_negative_stiffness
+from strip_model.params import StripParameters, kgf_to_n
+from strip_model.schedule import (
+    GainSchedule,
+    GuardSettings,
+    InstabilityGuard,
+    ScheduleSettings,
+    StabilityLimits,
+)
+
+from strip_ros_common import qos, topics
+
+OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
+ACTUATOR_MODELS = ('ideal', 'electromagnet')
+
+# name: (default, description, (low, high) or None, read_only)
+PARAMETERS = {
+    'controller_nodes': (['/strip_ppf_controller'],
+                         'controller node names whose k_ppf parameter is set', None, True),
+    'margin': (0.8, 'K_PPF = margin (K_crit - k_neg) [-]', (0.01, 1.0), False),
+    'tension_min_n': (kgf_to_n(600.0), 'lowest valid line tension [N]; its gain is used '
+                      'before the first tension arrives', (1.0, 2.0e5), False),
+    'tension_max_n': (kgf_to_n(2000.0), 'highest valid line tension [N]', (1.0, 2.0e5),
+                      False),
+    'rise_rate_n_per_m_s': (500.0, 'largest rise of K_PPF [N/m per s]', (1.0, 1.0e6),
+                            False),
+    'rise_deadband_n': (50.0, 'tension rise [N] needed before the gain follows upwards',
+                        (0.0, 1.0e4), False),
+    'rise_hold_s': (1.0, 'time [s] every reading must stay above the deadband before a '
+                    'rise', (0.0, 600.0), False),
+    'tension_resolution_n': (10.0, 'tension grid [N]; tensions are rounded down to it',
+                             (0.1, 1000.0), True),
+    'actuator_model': ('ideal', "'ideal' (paper: k_neg from magnet_negative_stiffness_n_"
+                       "per_m) or 'electromagnet' (k_neg of the section 5.1 biased pair)",
+                       None, False),
+    'magnet_negative_stiffness_n_per_m': (0.0, 'k_neg per actuator [N/m] for actuator_model '
+                                          'ideal; the limit becomes K_crit - k_neg',
+                                          (0.0, 1.0e5), False),
+    'magnet_bias_current_a': (0.65, 'bias current of the electromagnet pair [A]',
+                              (0.0, 6.0), False),
+    'magnet_nominal_gap_m': (0.015, 'nominal magnet gap each side [m]', (0.001, 0.1), False),
+    'magnet_static_force_n': (0.0, 'static force per actuator [N] (e.g. flatness hold): '
+                              'raises k_neg by 2 |F| / gap', (0.0, 1000.0), False),
+    'width_m': (1.2, 'strip width [m] until /strip/coil says otherwise', (0.1, 5.0), True),
+    'thickness_m': (0.8e-3, 'strip thickness [m] until /strip/coil says otherwise',
+                    (1e-5, 0.02), True),
+    'update_period_s': (0.1, 'period [s] of gain updates while ramping and of the schedule '
+                        'publication', (0.01, 10.0), True),
+    'resync_period_s': (2.0, 'period [s] at which every controller is re-sent the gain '
+                        '(a restarted controller is corrected)', (0.1, 600.0), True),
+    'precompute_step_n': (500.0, 'tension step [N] of limits precomputed at start so a fall '
+                          'acts at once from the cache; 0 = none', (0.0, 1.0e5), True),
+    'guard_enabled': (True, 'run the instability guard on /strip/gaps', None, False),
+    'guard_window_s': (0.2, 'guard envelope window [s] (at least one period of the slowest '
+                       'vibration)', (0.01, 10.0), False),
+    'guard_growth_windows': (3, 'consecutive growing windows that trip the guard', (2, 50),
+                             False),
+    'guard_min_window_growth': (1.05, 'least growth factor per window [-]', (1.001, 100.0),
+                                False),
+    'guard_growth_factor': (1.4, 'least total growth over those windows [-]', (1.001, 1000.0),
+                            False),
+    'guard_floor_m': (0.5e-3, 'envelopes below this [m] never trip (noise)', (0.0, 0.1),
+                      False),
+    'guard_excursion_limit_m': (6e-3, '|displacement| beyond this [m] trips at once',
+                                (1e-4, 0.1), False),
+    'guard_trip_gain_fraction': (0.25, 'K_PPF after a trip, as a fraction of the gain at '
+                                 'the trip [-]', (0.0, 1.0), False),
+    'nominal_gap_m': (0.015, 'gap of a centred strip [m]; w = nominal_gap - gap',
+                      (0.001, 0.1), False),
+    'diagnostics_period_s': (1.0, 'period of /diagnostics [s]', (0.05, 60.0), True),
+}
+
+
+def _descriptor(name, default, description, bounds, read_only) -> ParameterDescriptor:
+    d = ParameterDescriptor(name=name, description=description, read_only=read_only)
+    if isinstance(default, bool):
+        d.type = ParameterType.PARAMETER_BOOL
+    elif isinstance(default, int):
+        d.type = ParameterType.PARAMETER_INTEGER
+        d.integer_range = [IntegerRange(from_value=bounds[0], to_value=bounds[1], step=1)]
+    elif isinstance(default, float):
+        d.type = ParameterType.PARAMETER_DOUBLE
+        d.floating_point_range = [FloatingPointRange(from_value=bounds[0], to_value=bounds[1],
+                                                     step=0.0)]
+    elif isinstance(default, str):
+        d.type = ParameterType.PARAMETER_STRING
+    else:
+        d.type = ParameterType.PARAMETER_STRING_ARRAY
+    return d
+
+
+def schedule_settings(values: dict) -> ScheduleSettings:
+    """ScheduleSettings from the node's parameters (raises ValueError)."""
+    model = values['actuator_model']
+    if model not in ACTUATOR_MODELS:
+        raise ValueError(f'actuator_model must be one of {ACTUATOR_MODELS}, got {model!r}')
+    if model == 'electromagnet':
+        k_neg = electromagnet_negative_stiffness(
+            bias_current_a=values['magnet_bias_current_a'],
+            nominal_gap_m=values['magnet_nominal_gap_m'],
+            static_force_n=values['magnet_static_force_n'])
+    else:
+        k_neg = values['magnet_negative_stiffness_n_per_m']
+    return ScheduleSettings(margin=values['margin'], tension_min_n=values['tension_min_n'],
+                            tension_max_n=values['tension_max_n'],
+                            rise_rate_n_per_m_s=values['rise_rate_n_per_m_s'],
+                            rise_deadband_n=values['rise_deadband_n'],
+                            rise_hold_s=values['rise_hold_s'],
+                            magnet_negative_stiffness_n_per_m=k_neg)
+
+
+def guard_settings(values: dict) -> GuardSettings:
+    return GuardSettings(window_s=values['guard_window_s'],
+                         growth_windows=int(values['guard_growth_windows']),
+                         min_window_growth=values['guard_min_window_growth'],
+                         growth_factor=values['guard_growth_factor'],
+                         floor_m=values['guard_floor_m'],
+                         excursion_limit_m=values['guard_excursion_limit_m'],
+                         trip_gain_fraction=values['guard_trip_gain_fraction'])
+
+
+class ControllerLink:
+    """Parameter client of one controller node and what it acknowledged."""
+
+    def __init__(self, node: Node, name: str):
+        self.name = name
+        self.client = AsyncParameterClient(node, name)
+        self.acked: float | None = None
+        self.pending = None  # (future, value)
+        self.last_sent = -math.inf
+        self.last_error = ''
+
+
+class GainSchedulerNode(Node):
+    """Schedules k_ppf on the controllers and guards against instability."""
+
+    def __init__(self, node_name: str = 'gain_scheduler', **kwargs):
+        super().__init__(node_name, **kwargs)
+        for name, (default, text, bounds, read_only) in PARAMETERS.items():
+            self.declare_parameter(name, default,
+                                   _descriptor(name, default, text, bounds, read_only))
+        self._values = {name: self.get_parameter(name).value for name in PARAMETERS}
+        names = [n if n.startswith('/') else '/' + n for n in self._values['controller_nodes']]
+        if not names or any(not n.strip('/') for n in names) or len(set(names)) != len(names):
+            raise ValueError(f'controller_nodes must be distinct node names, got {names}')
+        settings = schedule_settings(self._values)
+        self._guard = InstabilityGuard(guard_settings(self._values))
+        params = StripParameters(width_m=self._values['width_m'],
+                                 thickness_m=self._values['thickness_m'])
+        self._limits = StabilityLimits(self._values['tension_resolution_n'])
+        self.schedule = GainSchedule(settings, params, self._limits)
+        self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix='k_crit')
+        # background fill of the cache in its own thread: never queues ahead of a request
+        self._filler = ThreadPoolExecutor(max_workers=1, thread_name_prefix='k_crit_fill')
+        self._jobs = []  # (future, kind, params, tension)
+        self._links = [ControllerLink(self, n) for n in names]
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._last_ramp_ns: int | None = None
+        self._last_publish = -math.inf
+        self._published = None
+        self._problems: dict[str, str] = {}
+        self._rejected_tensions = 0
+        self._guard_samples = 0
+        if self._values['precompute_step_n'] > 0:
+            step = self._values['precompute_step_n']
+            t = settings.tension_min_n + step
+            while t <= settings.tension_max_n:
+                self._filler.submit(self._limits.limit, params, t)
+                t += step
+
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.add_post_set_parameters_callback(self._after_set_parameters)
+        self._schedule_pub = self.create_publisher(DiagnosticStatus, topics.SCHEDULE,
+                                                   qos.latched())
+        self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
+                                               qos.events())
+        self.create_subscription(Float64, topics.TENSION, self._on_tension, qos.latched(10))
+        self.create_subscription(Float64MultiArray, topics.COIL, self._on_coil, qos.latched())
+        self._gap_sub = None
+        self._set_guard_subscription(self._values['guard_enabled'])
+        self.create_service(Trigger, '~/reset_guard', self._on_reset_guard)
+        self._timer = self.create_timer(0.02, self._tick, clock=self._steady)
+        self.create_timer(self._values['diagnostics_period_s'], self._publish_diagnostics,
+                          clock=self._steady)
+        d = self.schedule.decision()
+        self.get_logger().info(
+            f'gain scheduler for {names}: initial K_PPF {d.k_applied:.1f} N/m (margin '
+            f'{d.margin:g} x (K_crit {d.k_crit:.1f} - k_neg {d.k_neg:.1f}) N/m at the lowest '
+            f'tension {d.tension_used_n:.1f} N)')
+        self._publish_schedule(force=True)
+
+    # --- parameters --------------------------------------------------------------------
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        values = dict(self._values)
+        for p in params:
+            if p.name in values:
+                values[p.name] = p.value
+        try:
+            schedule_settings(values)
+            guard_settings(values)
+        except ValueError as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        return SetParametersResult(successful=True)
+
+    def _after_set_parameters(self, params) -> None:
+        for p in params:
+            if p.name in self._values:
+                self._values[p.name] = p.value
+        before = self.schedule.k_applied
+        self.schedule.set_settings(schedule_settings(self._values))
+        trip = self._guard.trip
+        self._guard = InstabilityGuard(guard_settings(self._values), trip=trip)
+        self._set_guard_subscription(self._values['guard_enabled'])
+        self.schedule.event = 'parameters: ' + ', '.join(f'{p.name}={p.value}' for p in params)
+        self.get_logger().info(self.schedule.event)
+        self._send_if_changed(falling=self.schedule.k_applied < before)
+
+    def _set_guard_subscription(self, enabled: bool) -> None:
+        if enabled and self._gap_sub is None:
+            self._gap_sub = self.create_subscription(JointState, topics.GAPS, self._on_gaps,
+                                                     qos.control_stream())
+        elif not enabled and self._gap_sub is not None:
+            self.destroy_subscription(self._gap_sub)
+            self._gap_sub = None
+
+    # --- inputs ------------------------------------------------------------------------
+    def _now_s(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _on_tension(self, msg: Float64) -> None:
+        kind, tension = self.schedule.observe(msg.data, self._now_s())
+        if kind == 'reject':
+            before = self.schedule.k_applied
+            reason = self.schedule.reject(msg.data)
+            self._rejected_tensions += 1
+            self._problems['tension'] = reason
+            self.get_logger().error(reason, throttle_duration_sec=5.0)
+            self._send_if_changed(falling=self.schedule.k_applied < before)
+            return
+        self._problems.pop('tension', None)
+        if kind == 'fall':
+            before = self.schedule.k_applied
+            self.schedule.fall_at_once(tension)
+            self._send_if_changed(falling=self.schedule.k_applied < before)
+        if kind in ('fall', 'rise'):
+            params = self.schedule.params
+            self._jobs.append((self._worker.submit(self._limits.limit, params, tension),
+                               kind, params, tension))
+
+    def _on_coil(self, msg: Float64MultiArray) -> None:
+        data = list(msg.data)
+        try:
+            if len(data) != 2:
+                raise ValueError(f'/strip/coil must carry [width_m, thickness_m], got {data}')
+            params = self.schedule.coil_params(*data)
+        except ValueError as exc:
+            self._problems['coil'] = f'coil rejected: {exc}'
+            self.get_logger().error(self._problems['coil'] + '; keeping the model of '
+                                    f'{self.schedule.params.width_m:g} m x '
+                                    f'{self.schedule.params.thickness_m * 1e3:g} mm')
+            return
+        self._problems.pop('coil', None)
+        if params == self.schedule.params:
+            return
+        self.get_logger().info(f'new coil {params.width_m:g} m x {params.thickness_m * 1e3:g} '
+                               'mm: rebuilding the strip model')
+        tension = self.schedule.limit.tension_n
+        self._jobs.append((self._worker.submit(self._limits.limit, params, tension),
+                           'coil', params, tension))
+
+    def _on_gaps(self, msg: JointState) -> None:
+        if len(msg.position) != len(msg.name):
+            return
+        index = {n: i for i, n in enumerate(msg.name)}
+        w = np.full(topics.N_CHANNELS, np.nan)
+        for c, name in enumerate(topics.gap_names()):
+            i = index.get(name)
+            if i is not None:
+                w[c] = self._values['nominal_gap_m'] - msg.position[i]
+        t = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        self._guard_samples += 1
+        trip = self._guard.update(w, t)
+        if trip is not None:
+            gain = self.schedule.k_applied
+            cap = self._guard.settings.trip_gain_fraction * gain
+            self.schedule.set_cap(cap)
+            self.schedule.event = f'GUARD TRIP: {trip.reason}'
+            self.get_logger().error(f'instability guard tripped: {trip.reason}; K_PPF cut '
+                                    f'from {gain:.1f} to {cap:.1f} N/m (latched; call '
+                                    f'{self.get_fully_qualified_name()}/reset_guard)')
+            self._send_if_changed(falling=True)
+            self._publish_diagnostics()
+
+    def _on_reset_guard(self, request, response):
+        if not self._guard.tripped:
+            response.success, response.message = True, 'guard was not tripped'
+            return response
+        reason = self._guard.trip.reason
+        self._guard.reset()
+        self.schedule.set_cap(None)
+        self.schedule.event = 'guard reset by operator: gain rises at the limited rate'
+        self.get_logger().warn(f'instability guard reset (was: {reason}); K_PPF rises at '
+                               f'{self.schedule.settings.rise_rate_n_per_m_s:g} N/m/s')
+        self._publish_schedule(force=True)
+        response.success, response.message = True, f'guard reset (was: {reason})'
+        return response
+
+    # --- periodic work -----------------------------------------------------------------
+    def _tick(self) -> None:
+        before = self.schedule.k_applied
+        still = []
+        for job in self._jobs:
+            future, kind, params, tension = job
+            if not future.done():
+                still.append(job)
+                continue
+            try:
+                lim = future.result()
+            except Exception as exc:  # a failed model build must not kill the node
+                self._problems['model'] = f'K_crit computation failed: {exc}'
+                self.get_logger().error(self._problems['model'])
+                continue
+            self._problems.pop('model', None)
+            if kind == 'coil':
+                self.schedule.set_params(params, lim)
+            else:
+                self.schedule.apply_limit(lim, f'tension {kind} to {tension:.1f} N')
+        self._jobs = still
+        now_ns = self.get_clock().now().nanoseconds
+        if self._last_ramp_ns is not None and now_ns > self._last_ramp_ns:
+            self.schedule.advance((now_ns - self._last_ramp_ns) * 1e-9)
+        self._last_ramp_ns = now_ns
+        self._send_if_changed(falling=self.schedule.k_applied < before)
+
+    def _send_if_changed(self, falling: bool) -> None:
+        """Send K applied to the controllers: at once when falling, else paced."""
+        k = self.schedule.k_applied
+        now = time.monotonic()
+        period = self._values['update_period_s']
+        for link in self._links:
+            if link.pending is not None and link.pending[0].done():
+                self._collect(link, *link.pending)
+            if not link.client.services_are_ready():
+                link.last_error = f'{link.name}: parameter service not available'
+                continue
+            if link.last_error.endswith('not available'):
+                link.last_error = ''
+            in_flight = link.pending[1] if link.pending is not None else None
+            known = in_flight if in_flight is not None else link.acked
+            lower = known is not None and k < known - 1e-6
+            differs = known is None or abs(known - k) > 1e-6
+            if lower and falling:
+                due = True  # a cut never waits, not even for a reply in flight
+            elif link.pending is not None:
+                due = False
+            else:
+                due = (differs and now - link.last_sent >= period) or \
+                    now - link.last_sent >= self._values['resync_period_s']
+            if due:
+                future = link.client.set_parameters([Parameter('k_ppf', value=float(k))])
+                link.pending = (future, float(k))
+                link.last_sent = now
+        self._publish_schedule(falling)
+
+    def _collect(self, link: ControllerLink, future, value: float) -> None:
+        link.pending = None
+        try:
+            results = future.result().results
+        except Exception as exc:
+            link.last_error = f'{link.name}: set k_ppf failed: {exc}'
+            return
+        if results and results[0].successful:
+            link.acked = value
+            link.last_error = ''
+        else:
+            reason = results[0].reason if results else 'no result'
+            link.last_error = f'{link.name} rejected k_ppf={value:.1f}: {reason}'
+            self.get_logger().error(link.last_error, throttle_duration_sec=5.0)
+
+    # --- outputs -----------------------------------------------------------------------
+    def _level_and_message(self, d):
+        if self._guard.tripped:
+            return ERROR, f'GUARD TRIPPED: {self._guard.trip.reason}'
+        if d.k_crit_true <= 0:
+            return ERROR, (f'no stable gain: k_neg {d.k_neg:.1f} N/m >= K_crit '
+                           f'{d.k_crit:.1f} N/m; K_PPF 0')
+        errors = [link.last_error for link in self._links if link.last_error]
+        if errors or self._problems:
+            return WARN, '; '.join(list(self._problems.values()) + errors)
+        return OK, (f'K_PPF {d.k_applied:.1f} N/m = {d.margin:g} x K_crit_true '
+                    f'{d.k_crit_true:.1f} N/m at {d.tension_used_n:.0f} N')
+
+    def _status(self) -> DiagnosticStatus:
+        d = self.schedule.decision()
+        level, message = self._level_and_message(d)
+        values = dict(tension_n=d.tension_n, tension_used_n=d.tension_used_n,
+                      k_crit=d.k_crit, k_crit_true=d.k_crit_true, k_neg=d.k_neg,
+                      margin=d.margin, k_target=d.k_target, k_applied=d.k_applied,
+                      cap='none' if d.cap is None else d.cap, compute_s=d.compute_s,
+                      width_m=d.width_m, thickness_m=d.thickness_m,
+                      guard_tripped=self._guard.tripped,
+                      guard_reason=self._guard.trip.reason if self._guard.tripped else '',
+                      event=d.event, rejected_tensions=self._rejected_tensions,
+                      guard_samples=self._guard_samples,
+                      controllers_acked=json.dumps({link.name: link.acked
+                                                    for link in self._links}),
+                      g_m_per_n=json.dumps(np.asarray(d.g).round(12).tolist()))
+        return DiagnosticStatus(level=level, name=self.get_name(), hardware_id='gain_schedule',
+                                message=message,
+                                values=[KeyValue(key=k, value=str(v))
+                                        for k, v in values.items()])
+
+    def _publish_schedule(self, force: bool = False) -> None:
+        """Publish the decision on a change (paced while ramping) and periodically."""
+        d = (self.schedule.k_applied, self.schedule.event)
+        now = time.monotonic()
+        since = now - self._last_publish
+        changed = d != self._published
+        if force or (changed and since >= self._values['update_period_s']) or \
+                since >= self._values['diagnostics_period_s']:
+            self._schedule_pub.publish(self._status())
+            self._published = d
+            self._last_publish = now
+
+    def _publish_diagnostics(self) -> None:
+        arr = DiagnosticArray()
+        arr.header.stamp = self.get_clock().now().to_msg()
+        arr.status.append(self._status())
+        self._diag_pub.publish(arr)
+
+    def destroy_node(self):
+        self._worker.shutdown(wait=False, cancel_futures=True)
+        self._filler.shutdown(wait=False, cancel_futures=True)
+        return super().destroy_node()
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = GainSchedulerNode()
+        executor = EventsExecutor()
+        executor.add_node(node)
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (ValueError, ParameterException) as exc:  # bad configuration: one line, exit 2
+        print(f'gain_scheduler: {exc}', file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,226 @@
+"""gain_scheduler node in-process with a real controller node: schedule, guard, faults."""
+
+import json
+import math
+import time
+
+import numpy as np
+import pytest
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from gain_scheduler.node import GainSchedulerNode
+from rclpy.experimental import EventsExecutor
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64, Float64MultiArray
+from std_srvs.srv import Trigger
+from strip_model.fem import build_fe_model
+from strip_model.params import StripParameters, kgf_to_n
+from strip_model.stability import k_crit
+from strip_ppf_controller.node import PpfControllerNode
+
+from strip_ros_common import qos, topics
+
+pytestmark = pytest.mark.ros
+T600, T800 = kgf_to_n(600), kgf_to_n(800)
+FAST = [Parameter('rise_hold_s', value=0.0), Parameter('rise_rate_n_per_m_s', value=1e5),
+        Parameter('precompute_step_n', value=0.0)]
+
+
+def expected_gain(tension, params=StripParameters(), margin=0.8, k_neg=0.0):
+    grid = math.floor(tension / 10.0 + 1e-9) * 10.0
+    return margin * (k_crit(build_fe_model(params), grid) - k_neg)
+
+
+class Line:
+    """Scheduler + controller under test and a probe playing tension meter and plant."""
+
+    def __init__(self, context, overrides=()):
+        self.controller = PpfControllerNode(context=context)
+        self.scheduler = GainSchedulerNode(context=context, parameter_overrides=list(overrides))
+        self.probe = rclpy.create_node('probe', context=context)
+        self.tension = self.probe.create_publisher(Float64, topics.TENSION, qos.latched())
+        self.coil = self.probe.create_publisher(Float64MultiArray, topics.COIL, qos.latched())
+        self.gaps = self.probe.create_publisher(JointState, topics.GAPS, qos.control_stream())
+        self.schedules, self.diagnostics = [], []
+        self.probe.create_subscription(DiagnosticStatus, topics.SCHEDULE, self.schedules.append,
+                                       qos.latched())
+        self.probe.create_subscription(DiagnosticArray, topics.DIAGNOSTICS,
+                                       self.diagnostics.append, qos.events())
+        self.reset_client = self.probe.create_client(Trigger, '/gain_scheduler/reset_guard')
+        self.executor = EventsExecutor(context=context)
+        for node in (self.controller, self.scheduler, self.probe):
+            self.executor.add_node(node)
+
+    def spin_until(self, predicate, timeout=8.0):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if predicate():
+                return True
+            self.executor.spin_once(timeout_sec=0.01)
+        return predicate()
+
+    def k_ppf(self):
+        return self.controller.get_parameter('k_ppf').value
+
+    def send_tension(self, value):
+        self.tension.publish(Float64(data=float(value)))
+
+    def latest(self):
+        return {kv.key: kv.value for kv in self.schedules[-1].values} if self.schedules else {}
+
+    def close(self):
+        self.executor.shutdown()
+        for node in (self.controller, self.scheduler, self.probe):
+            node.destroy_node()
+
+
+@pytest.fixture
+def line(rclpy_context):
+    made = []
+
+    def make(overrides=()):
+        made.append(Line(rclpy_context, overrides))
+        return made[-1]
+    yield make
+    for item in made:
+        item.close()
+
+
+def test_initial_gain_then_rise_and_fall(line):
+    ln = line(FAST)
+    initial = expected_gain(kgf_to_n(600))
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(initial, rel=1e-9))
+    assert ln.spin_until(lambda: ln.latest().get('k_applied') is not None)
+    ln.send_tension(T800)
+    high = expected_gain(T800)
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(high, rel=1e-9))
+    record = ln.latest()
+    assert ln.spin_until(lambda: float(ln.latest()['k_applied']) == pytest.approx(high))
+    record = ln.latest()
+    assert float(record['k_crit']) == pytest.approx(high / 0.8)
+    assert float(record['tension_n']) == pytest.approx(T800)
+    g = np.array(json.loads(record['g_m_per_n']))
+    assert g.shape == (5, 5) and g[0, 0] == pytest.approx(0.2298e-3 * 0.75, rel=0.25)
+    start = time.monotonic()
+    ln.send_tension(T600 + 20.0)
+    low = expected_gain(T600 + 20.0)
+    assert ln.spin_until(lambda: ln.k_ppf() <= low + 1e-6, timeout=3.0)
+    assert time.monotonic() - start < 1.0  # a fall acts within a fraction of a second
+
+
+def test_rise_is_rate_limited(line):
+    ln = line([Parameter('rise_hold_s', value=0.0),
+               Parameter('rise_rate_n_per_m_s', value=500.0)])
+    initial = expected_gain(T600)
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(initial, rel=1e-9))
+    ln.send_tension(T800)
+    t0 = time.monotonic()
+    assert ln.spin_until(lambda: ln.k_ppf() > initial + 50.0, timeout=6.0)
+    assert ln.spin_until(lambda: time.monotonic() - t0 > 0.5, timeout=1.0)
+    elapsed = time.monotonic() - t0
+    assert ln.k_ppf() <= initial + 500.0 * elapsed + 1.0  # never faster than the rate
+
+
+def test_invalid_tension_rejected_and_gain_kept(line):
+    ln = line(FAST)
+    ln.send_tension(T800)
+    high = expected_gain(T800)
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(high, rel=1e-9))
+    for bad in (math.nan, -5.0, 1e7):
+        ln.send_tension(bad)
+    assert ln.spin_until(lambda: ln.scheduler._rejected_tensions >= 3)
+    assert ln.k_ppf() == pytest.approx(high, rel=1e-9)
+    ln.scheduler._publish_diagnostics()
+    assert ln.spin_until(lambda: any(s.level == DiagnosticStatus.WARN and 'rejected' in s.message
+                                     for a in ln.diagnostics for s in a.status))
+
+
+def test_coil_change_rebuilds_the_model(line):
+    ln = line(FAST)
+    ln.send_tension(T800)
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(expected_gain(T800), rel=1e-9))
+    ln.coil.publish(Float64MultiArray(data=[1.1, 0.6e-3]))
+    thin = StripParameters(width_m=1.1, thickness_m=0.6e-3)
+    expected = expected_gain(T800, thin)
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(expected, rel=1e-9), timeout=10.0)
+    assert ln.spin_until(lambda: float(ln.latest()['width_m']) == 1.1)
+    ln.coil.publish(Float64MultiArray(data=[0.8, 0.6e-3]))  # magnets would be off the strip
+    assert ln.spin_until(lambda: 'coil' in ln.scheduler._problems)
+    assert ln.k_ppf() == pytest.approx(expected, rel=1e-9)
+
+
+def test_parameters_validated_and_negative_stiffness(line):
+    ln = line(FAST)
+    node = ln.scheduler
+    for bad in (Parameter('margin', value=1.5), Parameter('actuator_model', value='magic'),
+                Parameter('tension_max_n', value=100.0)):
+        assert not node.set_parameters([bad])[0].successful
+    assert node.set_parameters([Parameter('actuator_model', value='electromagnet')])[0] \
+        .successful
+    k_neg = node.schedule.settings.magnet_negative_stiffness_n_per_m
+    assert k_neg == pytest.approx(563.0, rel=0.01)  # section 5.1 magnets
+    expected = expected_gain(T600, k_neg=k_neg)
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(expected, rel=1e-9))
+
+
+def _growing_gaps(ln, seconds, rate, start_s=0.0):
+    """Publish gap samples with an exponentially growing 8 Hz vibration on channel 2."""
+    base = ln.controller.get_clock().now().nanoseconds
+    n = int(seconds * 1000)
+    for k in range(n):
+        t = start_s + k * 1e-3
+        msg = JointState()
+        msg.header.stamp = rclpy.time.Time(nanoseconds=base + k * 1_000_000).to_msg()
+        msg.name = topics.gap_names()
+        w = 3e-4 * math.exp(rate * t) * math.sin(2 * math.pi * 8 * t)
+        msg.position = [0.015, 0.015 - w, 0.015, 0.015, 0.015]
+        ln.gaps.publish(msg)
+        for _ in range(4):  # deliver to both subscribers (best effort, keep last 2)
+            ln.executor.spin_once(timeout_sec=0.0)
+        if ln.scheduler._guard.tripped:
+            return t
+    return None
+
+
+def test_guard_trips_cuts_gain_latches_and_resets(line):
+    ln = line(FAST)
+    initial = expected_gain(T600)
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(initial, rel=1e-9))
+    assert ln.spin_until(lambda: ln.gaps.get_subscription_count() >= 2)
+    tripped_at = _growing_gaps(ln, 3.0, rate=2.0)
+    assert ln.spin_until(lambda: ln.scheduler._guard.tripped, timeout=2.0)
+    assert tripped_at is None or tripped_at > 0.6
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(0.25 * initial, rel=1e-6))
+    assert ln.spin_until(lambda: ln.latest().get('guard_tripped') == 'True')
+    assert 'channel 2' in ln.latest()['guard_reason']
+    assert ln.spin_until(lambda: any(s.level == DiagnosticStatus.ERROR for a in ln.diagnostics
+                                     for s in a.status if s.name == 'gain_scheduler'))
+    ln.send_tension(T800)  # the cap holds whatever the tension does
+    ln.spin_until(lambda: False, timeout=0.5)
+    assert ln.k_ppf() == pytest.approx(0.25 * initial, rel=1e-6)
+    assert ln.reset_client.wait_for_service(timeout_sec=0.0) or \
+        ln.spin_until(lambda: ln.reset_client.service_is_ready())
+    future = ln.reset_client.call_async(Trigger.Request())
+    assert ln.spin_until(future.done)
+    assert future.result().success
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(expected_gain(T800), rel=1e-9))
+
+
+def test_guard_quiet_on_steady_vibration(line):
+    ln = line(FAST)
+    assert ln.spin_until(lambda: ln.gaps.get_subscription_count() >= 2)
+    assert _growing_gaps(ln, 2.0, rate=0.0) is None
+    ln.spin_until(lambda: False, timeout=0.2)
+    assert not ln.scheduler._guard.tripped
+    assert ln.scheduler._guard_samples > 1000  # most of the 2000 samples were seen
+
+
+def test_bad_configuration_exits_with_one_line(ros_env):
+    import subprocess
+    import sys
+    proc = subprocess.run([sys.executable, '-m', 'gain_scheduler.node', '--ros-args', '-p',
+                           'margin:=3.0'], env=ros_env, capture_output=True, text=True,
+                          timeout=60)
+    assert proc.returncode == 2
+    assert 'margin' in proc.stderr and 'Traceback' not in proc.stderr
