@@ -26,6 +26,7 @@ positive feedback (force = +K_PPF p), the flatness loop negative feedback on w -
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -205,7 +206,8 @@ class ChannelController:
 
     def __init__(self, settings: ChannelSettings | None = None):
         self.settings = settings if settings is not None else ChannelSettings()
-        self._coeffs: dict = {}
+        self._coeffs: dict = {}  # interval [ns] -> coefficients
+        self._by_dt: dict = {}  # interval [s] as given -> coefficients (fast path)
         self.restarts = 0
         self.reset()
 
@@ -242,6 +244,7 @@ class ChannelController:
         if (new.filter_frequency_hz, new.filter_damping, new.ppf_form) != \
                 (old.filter_frequency_hz, old.filter_damping, old.ppf_form):
             self._coeffs.clear()
+            self._by_dt.clear()
         limit = new.force_limit_n
         self.integrator_n = float(np.clip(self.integrator_n, -limit, limit))
         self.settings = new
@@ -249,15 +252,21 @@ class ChannelController:
 
     def coefficients(self, dt: float):
         """(b0, b1, b2, a1, a2) of p/w = (b0 + b1 z^-1 + b2 z^-2)/(1 + a1 z^-1 + a2 z^-2)."""
-        key = round(dt * 1e9)
-        c = self._coeffs.get(key)
+        c = self._by_dt.get(dt)
+        if c is None:
+            key = round(dt * 1e9)  # stamps are integer ns: equal intervals share a key
+            c = self._coeffs.get(key)
+            if c is not None:
+                self._by_dt[dt] = c
         if c is None:
             s = self.settings
             num, den = ppf_discrete(s.omega_f, s.filter_damping, dt, s.ppf_form)
             c = (float(num[0]), float(num[1]), float(num[2]), float(den[1]), float(den[2]))
             if len(self._coeffs) > 64:
                 self._coeffs.clear()
+                self._by_dt.clear()
             self._coeffs[key] = c
+            self._by_dt[dt] = c
         return c
 
     def step(self, w_m: float, dt: float) -> float:
@@ -268,9 +277,9 @@ class ChannelController:
         """
         w = float(w_m)
         dt = float(dt)
-        if not np.isfinite(w) or abs(w) > 1.0:
+        if not math.isfinite(w) or abs(w) > 1.0:
             raise ValueError(f'displacement must be finite and below 1 m, got {w_m!r} m')
-        if not np.isfinite(dt) or dt <= 0:
+        if not math.isfinite(dt) or dt <= 0:
             raise ValueError(f'sample interval must be positive, got {dt!r} s')
         s = self.settings
         if dt > s.restart_interval_s:
@@ -282,7 +291,7 @@ class ChannelController:
         self._p2, self._p1 = self._p1, p
         if self.offset_n:
             tau = s.gain_transfer_time_s
-            self.offset_n = self.offset_n * np.exp(-dt / tau) if tau > 0 else 0.0
+            self.offset_n = self.offset_n * math.exp(-dt / tau) if tau > 0 else 0.0
             if abs(self.offset_n) < 1e-9:
                 self.offset_n = 0.0
         u_ppf = s.k_ppf * p + self.offset_n
@@ -299,7 +308,7 @@ class ChannelController:
         total = u_ppf + self.integrator_n
         self.saturated = abs(total) > limit
         force = min(max(total, -limit), limit)
-        if not np.isfinite(force):  # unreachable with validated inputs; fail safe anyway
+        if not math.isfinite(force):  # unreachable with validated inputs; fail safe anyway
             self.reset()
             force = 0.0
         self.force_n = force
