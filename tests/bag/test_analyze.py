@@ -84,3 +84,13 @@ def test_open_loop_only_bag_has_no_reduction(tmp_path):
     write_bag(tmp_path / 'b', duration_s=3.0, rate_hz=200.0)
     text = analyze(tmp_path / 'b', tmp_path / 'out', progress=False)
     assert 'open loop' in text and '%' not in text.split('\n')[2]
+
+
+def test_welch_matches_scipy():
+    from scipy.signal import welch
+    from strip_bag.analyze import welch_psd
+    x = np.random.default_rng(1).standard_normal((10_000, 5))
+    f_ref, p_ref = welch(x, fs=1000.0, nperseg=4096, axis=0)
+    f, p = welch_psd(x, 1e-3)
+    np.testing.assert_allclose(f, f_ref)
+    np.testing.assert_allclose(p, p_ref, rtol=1e-10)

@@ -43,6 +43,8 @@ KGF = 9.80665
 CONTROL_ON_N = 1e-3
 TENSION_STEP = 0.02
 GAIN_STEP = 0.01
+MAX_PLOT_POINTS = 20_000
+"""Raw-sample curves are thinned to about this many points (RMS/peak curves are not)."""
 
 
 @dataclass
@@ -406,12 +408,26 @@ def _transitions(events):
 
 
 def welch_psd(w, dt, nperseg=4096):
-    from scipy.signal import welch
+    """One-sided PSD [m^2/Hz] of each column (Welch: Hann, 50 % overlap, mean removed).
+
+    The same estimate as scipy.signal.welch's defaults, in numpy (importing scipy.signal
+    alone takes seconds on a loaded machine).
+    """
     x = w[np.all(np.isfinite(w), axis=1)]
     if len(x) < 16:
         return None, None
-    f, p = welch(x, fs=1.0 / dt, nperseg=min(nperseg, len(x)), axis=0, detrend='constant')
-    return f, p
+    n = min(nperseg, len(x))
+    step = n - n // 2
+    window = 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(n) / n)  # periodic Hann
+    scale = 1.0 / ((1.0 / dt) * np.sum(window ** 2))
+    starts = range(0, len(x) - n + 1, step)
+    acc = np.zeros((n // 2 + 1, x.shape[1]))
+    for s in starts:
+        seg = x[s:s + n] - x[s:s + n].mean(axis=0)
+        acc += np.abs(np.fft.rfft(seg * window[:, None], axis=0)) ** 2
+    p = acc * scale / len(starts)
+    p[1:-1 if n % 2 == 0 else None] *= 2
+    return np.fft.rfftfreq(n, dt), p
 
 
 def analyze(path, out=None, window_s=0.5, progress=True) -> str:
@@ -551,8 +567,10 @@ def _plots(a, out):
     colors = plt.cm.viridis(np.linspace(0, 0.9, N_CHANNELS))
 
     fig, axes = plt.subplots(3, 1, figsize=(11, 8), sharex=True)
+    stride = max(1, len(a.t) // MAX_PLOT_POINTS)
     for j in range(N_CHANNELS):
-        axes[0].plot(a.t, a.w[:, j] * 1e3, lw=0.5, color=colors[j], label=f'ch {j + 1}')
+        axes[0].plot(a.t[::stride], a.w[::stride, j] * 1e3, lw=0.5, color=colors[j],
+                     label=f'ch {j + 1}')
         axes[1].plot(a.tw, a.rms[:, j] * 1e3, lw=1.0, color=colors[j])
         axes[2].plot(a.tw, a.peak[:, j] * 1e3, lw=1.0, color=colors[j])
     axes[0].set_ylabel('displacement [mm]')
@@ -602,7 +620,7 @@ def _plots(a, out):
     if sets:
         fig.legend(loc='lower center', ncol=2, fontsize=8)
     fig.suptitle('Spectrum (Welch) before and with control')
-    fig.tight_layout(rect=(0, 0.08, 1, 0.95))
+    fig.subplots_adjust(left=0.06, right=0.99, top=0.84, bottom=0.25, wspace=0.08)
     plots.append(_save(fig, out / 'spectrum.png', tight=False))
 
     fig, axes = plt.subplots(2, 1, figsize=(11, 5.5), sharex=True)
@@ -637,8 +655,9 @@ def _plots(a, out):
     if a.k_ppf or a.k_crit:
         axes[1].legend(fontsize=8)
     if len(a.force_t):
+        stride = max(1, len(a.force_t) // MAX_PLOT_POINTS)
         for j in range(N_CHANNELS):
-            axes[2].plot(a.force_t, a.force[:, j], lw=0.5, color=colors[j])
+            axes[2].plot(a.force_t[::stride], a.force[::stride, j], lw=0.5, color=colors[j])
     axes[2].set_ylabel('force command [N]')
     axes[2].set_xlabel('time [s]')
     axes[0].set_title('Tension, gains and forces; red lines = faults / contact')
@@ -651,8 +670,8 @@ def _plots(a, out):
 
 def _save(fig, path, tight=True):
     import matplotlib.pyplot as plt
-    if tight:
-        fig.tight_layout()
+    if tight:  # fixed margins: tight_layout costs seconds on long series
+        fig.subplots_adjust(left=0.08, right=0.98, top=0.94, bottom=0.08, hspace=0.15)
     fig.savefig(path, dpi=90)
     plt.close(fig)
     return path

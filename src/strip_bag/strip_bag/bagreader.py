@@ -131,13 +131,23 @@ def _read(cls, content: bytes, *extra):
     return cls.read(ReadDataStream(BytesIO(content)), *extra)
 
 
-def _chunk_records(chunk: Chunk):
-    """Records inside a chunk; raises on a bad decompression or CRC."""
+def _chunk_records(chunk: Chunk, skip_channels=frozenset()):
+    """Records inside a chunk; raises on a bad decompression or CRC.
+
+    Messages of channels in `skip_channels` are not parsed (counted as None).
+    """
     stream, length = get_chunk_data_stream(chunk, validate_crc=True)
     while stream.count < length:
         opcode = stream.read1()
         rec_len = stream.read8()
         if opcode == Opcode.MESSAGE:
+            if skip_channels:
+                content = stream.read(rec_len)
+                if struct.unpack_from('<H', content)[0] in skip_channels:
+                    yield None
+                    continue
+                yield _read(Message, content, rec_len)
+                continue
             yield Message.read(stream, rec_len)
         elif opcode == Opcode.CHANNEL:
             yield Channel.read(stream)
@@ -147,12 +157,12 @@ def _chunk_records(chunk: Chunk):
             stream.read(rec_len)
 
 
-def _parse(opcode: int, content: bytes):
+def _parse(opcode: int, content: bytes, skip_channels=frozenset()):
     if opcode == Opcode.CHUNK:
         chunk = _read(Chunk, content)
         if chunk.compression not in ('', 'zstd', 'lz4'):
             raise ValueError(f'unknown compression {chunk.compression!r}')
-        return chunk, list(_chunk_records(chunk))
+        return chunk, list(_chunk_records(chunk, skip_channels))
     table = {Opcode.SCHEMA: Schema, Opcode.CHANNEL: Channel, Opcode.ATTACHMENT: Attachment,
              Opcode.METADATA: Metadata, Opcode.DATA_END: DataEnd, Opcode.FOOTER: Footer,
              Opcode.HEADER: Header}
@@ -184,7 +194,8 @@ def scan_file(path, contents: FileContents | None = None, report: ScanReport | N
               topics=None):
     """Yields (channel, message) of every readable message of one MCAP file, in file order.
 
-    `contents` collects schemas, channels, attachments and metadata as they are met;
+    `topics` (a set, or an Exclude) selects topics; `contents` collects schemas,
+    channels, attachments and metadata as they are met;
     `report` collects problems.  Never raises on damage, only on a file it cannot open.
     """
     path = Path(path)
@@ -206,6 +217,22 @@ def scan_file(path, contents: FileContents | None = None, report: ScanReport | N
             data.close()
 
 
+class Exclude:
+    """A topic filter 'every topic except these' (for scan_file's `topics`)."""
+
+    def __init__(self, topics):
+        self.topics = frozenset(topics)
+
+    def __contains__(self, topic):
+        return topic not in self.topics
+
+
+def _skip_set(contents, topics):
+    if topics is None:
+        return frozenset()
+    return frozenset(cid for cid, c in contents.channels.items() if c.topic not in topics)
+
+
 def _scan(data, n, contents, report, topics):
     pos = 0
     if data[:8] == MAGIC:
@@ -222,7 +249,7 @@ def _scan(data, n, contents, report, topics):
         parsed = None
         if opcode in OPCODES and end <= n:
             try:
-                parsed = _parse(opcode, bytes(data[pos + 9:end]))
+                parsed = _parse(opcode, bytes(data[pos + 9:end]), _skip_set(contents, topics))
             except Exception as exc:  # noqa: BLE001 - reported, then resynchronised
                 if opcode == Opcode.CHUNK:
                     report.bad_chunks += 1
@@ -260,6 +287,8 @@ def _take(record, inner, contents, report, topics):
         report.compression.add(record.compression or 'none')
         for sub in inner:
             yield from _take(sub, None, contents, report, topics)
+    elif record is None:  # a message of a channel not asked for
+        report.messages += 1
     elif isinstance(record, Message):
         channel = contents.channels.get(record.channel_id)
         if channel is None:

@@ -14,7 +14,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from strip_bag.bagreader import FileContents, iter_bag
+from strip_bag.bagreader import Exclude, FileContents, iter_bag, read_summary
+
+NOT_ANALYSED = ('/clock', '/rosout', '/strip/force_applied')
 
 _U32 = struct.Struct('<I')
 _TIME = struct.Struct('<iI')
@@ -127,7 +129,13 @@ def load_recording(bag, progress=None) -> Recording:
     factory = DecoderFactory()
     decoders = {}
     contents: list[FileContents] = []
-    for m in iter_bag(bag, reports=rec.reports, contents=contents):
+    skip = set(NOT_ANALYSED)
+    summaries = [read_summary(f) for f in bag.files]
+    if all(s is not None for s in summaries) and any(
+            c.topic == '/strip/displacement_true' for s in summaries
+            for c in s.channels.values()):
+        skip.add('/strip/gaps')  # the truth is there: the gaps are not needed
+    for m in iter_bag(bag, topics=Exclude(skip), reports=rec.reports, contents=contents):
         rec.counts[m.topic] += 1
         if progress is not None:
             progress.update(1)
