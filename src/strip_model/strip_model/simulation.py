@@ -11,7 +11,8 @@ in ``substeps`` exact zero-order-hold steps.  Per sample:
 * the disturbances (eccentricity sinusoid, air-knife noise, crossbow; disturbance.py)
   enter as extra inputs of the reduced model, sampled at the middle of each substep;
 * the sensors read gap = nominal gap - displacement + offset + noise, clipped to the
-  laser's range 0..2 g0 (the gap to the +z magnet);
+  laser's range 0..2 g0 (the gap to the +z magnet); a fault drill makes one channel
+  read NaN (a lost laser reading);
 * a strip that comes within ``contact_gap_m`` of a magnet latches a contact fault: the
   strip sticks to the magnet (state frozen) until :meth:`reset`.
 
@@ -112,6 +113,7 @@ class RuntimeSettings:
     crossbow_depth_m: float = 1e-3
     sensor_noise_m: float = 2e-6
     sensor_offset_m: tuple = (0.0, 0.0, 0.0, 0.0, 0.0)
+    sensor_fault_channel: int = 0
     command_timeout_s: float = 0.01
 
     RANGES = {
@@ -143,6 +145,10 @@ class RuntimeSettings:
                     raise ValueError(f'air_knife_band_hz must be [low, high] with '
                                      f'0 < low < high <= 200 Hz, got {value!r}')
                 value = (float(lo), float(hi))
+            elif name == 'sensor_fault_channel':
+                if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 5:
+                    raise ValueError(f'sensor_fault_channel must be 0 (none) or a channel 1..5, '
+                                     f'got {value!r}')
             elif name == 'sensor_offset_m':
                 value = tuple(value)
                 if len(value) != 5 or not all(_finite(v) and abs(v) <= 0.01 for v in value):
@@ -450,7 +456,10 @@ class StripSimulation:
         gaps = g0 - z + np.asarray(s.sensor_offset_m[:self.n_act])
         if s.sensor_noise_m > 0:
             gaps = gaps + s.sensor_noise_m * self._rng.standard_normal(self.n_act)
-        return np.minimum(np.maximum(gaps, 0.0), 2 * g0)
+        gaps = np.minimum(np.maximum(gaps, 0.0), 2 * g0)
+        if s.sensor_fault_channel:
+            gaps[s.sensor_fault_channel - 1] = np.nan  # lost reading (fault drill)
+        return gaps
 
     def current_sample(self) -> Sample:
         """The present sample without stepping (e.g. the first one, at t = 0)."""

@@ -92,7 +92,7 @@ PARAMETERS = {
                                    'dead in lockstep [s]', (0.01, 60.0), True),
     'lockstep.startup_timeout_s': (20.0, 'wall time the first sample waits for the '
                                    'controllers to start [s]', (0.0, 600.0), True),
-    'lockstep.resend_period_s': (0.05, 'a sample not yet answered is re-sent after this [s]',
+    'lockstep.resend_period_s': (0.02, 'a sample not yet answered is re-sent after this [s]',
                                  (0.001, 10.0), True),
     'publish.truth_every': (1, 'publish displacement_true and force_applied every n samples',
                             (1, 1000), True),
@@ -116,6 +116,8 @@ PARAMETERS = {
                          'sensors, + towards the +z magnet', (-0.01, 0.01), False),
     'sensor.noise_m': (2e-6, 'gap sensor noise standard deviation [m]', (0.0, 1e-3), False),
     'sensor.offset_m': ([0.0] * 5, 'gap sensor offsets per channel [m]', None, False),
+    'sensor.fault_channel': (0, 'fault drill: this channel (1-5) reads NaN, as a lost laser '
+                             'reading; 0 = none', (0, 5), False),
     'command_timeout_s': (0.01, 'a force command older than this counts as zero [s] '
                           '(simulated time)', (1e-4, 10.0), False),
 }

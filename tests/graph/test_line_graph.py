@@ -1,0 +1,193 @@
+"""Whole graph in lockstep: plant + five-channel controller process (real DDS).
+
+One graph is started for the module and reused: PPF damping against the frequency
+response of the reduced model (1), the stability limit (2), crossbow removal (4), and
+garbage on the inputs (6).
+"""
+
+import math
+
+import numpy as np
+import pytest
+from conftest import Graph, sine_amplitude
+
+pytestmark = [pytest.mark.ros, pytest.mark.graph]
+
+T600 = 600 * 9.80665
+RATIO_TOLERANCE = 0.05  # measured amplitude ratio may exceed the predicted one by this
+CROSSBOW_TIME_S = 8.0   # the flatness loop (k_int 5000 N/(m s)) removes 95 % within this
+K_INT_FLATNESS = 5000.0
+
+
+@pytest.fixture(scope='module')
+def line(module_ros_env, tmp_path_factory):
+    env, domain = module_ros_env
+    g = Graph(tmp_path_factory.mktemp('line'), env, domain)
+    try:
+        g.start({
+            'strip_sim': ('strip_sim', {'mode': 'lockstep', 'lockstep.startup_timeout_s': 60.0,
+                                        'status_period_s': 0.2, 'publish.truth_every': 5}),
+            'strip_ppf_controller': ('strip_ppf_controller', {
+                'use_sim_time': True, 'channels': [1, 2, 3, 4, 5], 'k_ppf': 0.0,
+                'k_int': 0.0}),
+        })
+        g.probe.wait_sim(0.5, timeout_s=90.0)
+        g.probe.spin_until(lambda: g.probe.status and 'k_crit_ideal_n_per_m' in g.probe.status,
+                           10.0, 'plant status')
+        yield g
+    finally:
+        codes = g.stop()
+    assert codes.get('strip_sim') == 0, f'unclean exit of the plant: {codes}'
+
+
+def _kc(line) -> float:
+    return float(line.probe.status['k_crit_ideal_n_per_m'])
+
+
+def _control(line, k_ppf: float, k_int: float) -> None:
+    res = line.probe.set_params('/strip_ppf_controller', k_ppf=float(k_ppf),
+                                k_int=float(k_int))
+    assert all(r.successful for r in res), [r.reason for r in res]
+
+
+def _plant(line, **params) -> None:
+    res = line.probe.set_params('/strip_sim', **params)
+    assert all(r.successful for r in res), [r.reason for r in res]
+
+
+def _restart(line) -> None:
+    assert line.probe.call_reset().success
+    line.probe.spin(0.1)
+
+
+def predicted_ratio(k_ppf: float, f_hz: float = 5.0):
+    """|closed-loop / open-loop| eccentricity response at f_hz per sensor, and the
+    open-loop amplitude [m/N], from the full FE model with the plant's damping and entry
+    points and the controller's discrete PPF filter (5 Hz, 0.7, 1 ms)."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+    from strip_model.control import discrete_response, ppf_discrete
+    from strip_model.disturbance import point_load_vector
+    from strip_model.fem import build_fe_model
+    from strip_model.params import StripParameters
+    from strip_model.simulation import PlantConfig
+    cfg = PlantConfig()
+    model = build_fe_model(StripParameters())
+    w = 2 * np.pi * f_hz
+    dyn = model.stiffness(T600) * (1 + 1j * w * cfg.rayleigh_beta) - w * w * model.mass
+    rhs = np.column_stack([model.inputs, point_load_vector(model, cfg.eccentricity_x_m,
+                                                           cfg.eccentricity_y_m)])
+    x = spla.splu(sp.csc_matrix(dyn)).solve(rhs.astype(complex))
+    g = model.outputs @ x
+    num, den = ppf_discrete(2 * np.pi * 5.0, 0.7, 1e-3)
+    h = discrete_response(num, den, [f_hz], 1e-3)[0]
+    closed = np.linalg.solve(np.eye(5) - g[:, :5] * k_ppf * h, g[:, 5])
+    return np.abs(closed) / np.abs(g[:, 5]), np.abs(g[:, 5])
+
+
+def test_ppf_at_0_8_kcrit_damps_the_5_hz_vibration_as_the_model_predicts(line):
+    kc = _kc(line)
+    _plant(line, **{'eccentricity.enabled': True, 'crossbow.enabled': False})
+    _control(line, 0.0, 0.0)
+    _restart(line)
+    line.probe.run_for(3.0)
+    t, z = line.probe.run_for(2.0)
+    off = sine_amplitude(t, z, 5.0)
+    _control(line, 0.8 * kc, 0.0)
+    line.probe.run_for(3.0)
+    t, z = line.probe.run_for(2.0)
+    on = sine_amplitude(t, z, 5.0)
+    ratio, open_loop = predicted_ratio(0.8 * kc)
+    np.testing.assert_allclose(off, open_loop, rtol=0.05)  # the plant is the model
+    measured = on / off
+    assert np.all(measured <= ratio + RATIO_TOLERANCE), (measured, ratio)
+    line.assert_alive()
+
+
+def test_loop_is_bounded_at_0_95_and_grows_at_1_05_kcrit(line):
+    kc = _kc(line)
+    _control(line, 0.0, 0.0)
+    _restart(line)
+    line.probe.run_for(1.0)
+    _control(line, 0.95 * kc, 0.0)
+    t, z = line.probe.run_for(6.0)
+    peak = np.abs(z).max(axis=1)
+    early, late = peak[(t - t[0]) < 2.0].max(), peak[(t - t[0]) > 4.0].max()
+    assert late < 1.5 * early, (early, late)
+    assert line.probe.status['contact'] == 'none'
+    _control(line, 1.05 * kc, 0.0)
+    t, z = line.probe.run_for(7.0)
+    drift = _window_means(t, z)  # the unstable mode is a slow divergence (real root)
+    assert drift[-1] > 20.0 * max(drift[0], 1e-7), drift
+    assert drift[-1] > 2.0 * np.abs(z[:200]).max(), drift  # beyond the vibration level
+    _control(line, 0.0, 0.0)
+    _restart(line)
+    line.assert_alive()
+
+
+def _window_means(t, z, window: int = 40) -> np.ndarray:
+    """max over sensors of |mean displacement| in consecutive windows (samples)."""
+    n = len(t) // window
+    return np.abs(z[:n * window].reshape(n, window, z.shape[1]).mean(axis=1)).max(axis=1)
+
+
+def test_flatness_loop_removes_the_crossbow(line):
+    kc = _kc(line)
+    _plant(line, **{'eccentricity.enabled': False, 'crossbow.enabled': True,
+                    'crossbow.depth_m': 1e-3})
+    _control(line, 0.0, 0.0)
+    _restart(line)
+    line.probe.run_for(3.0)
+    t, z = line.probe.run_for(0.5)
+    bow = np.abs(z.mean(axis=0)).max()
+    assert bow > 3e-4  # about 0.58 mm at the outer sensors for a 1 mm bow
+    _control(line, 0.8 * kc, K_INT_FLATNESS)
+    t, z = line.probe.run_for(CROSSBOW_TIME_S + 1.0)
+    t = t - t[0]
+    window = 40  # 0.2 s of truth at 200 Hz
+    means = _window_means(t, z, window)
+    ends = t[window - 1:len(means) * window:window]
+    ok = means < 0.05 * bow
+    assert ok[-1], f'residual bow {means[-1]:.2e} m of {bow:.2e} m'
+    first_ok_for_good = ends[len(ok) - np.argmax(~ok[::-1])] if not ok.all() else ends[0]
+    assert first_ok_for_good <= CROSSBOW_TIME_S, first_ok_for_good
+    _plant(line, **{'crossbow.enabled': False, 'eccentricity.enabled': True})
+    _control(line, 0.0, 0.0)
+    line.assert_alive()
+
+
+def test_garbage_inputs_are_rejected(line):
+    from std_msgs.msg import Float64
+    probe = line.probe
+    _control(line, 0.5 * _kc(line), 0.0)
+    probe.record_commands()
+    probe.run_for(0.3)
+    # a lost laser reading (NaN gap on channel 2): the controller rejects it, force 0
+    _plant(line, **{'sensor.fault_channel': 2})
+    probe.spin_until(lambda: int(probe.diag.get('strip_ppf_controller: channel 2', {})
+                                 .get('bad_samples', 0)) > 0, 10.0,
+                     'the controller to count the bad samples')
+    probe.commands.clear()
+    probe.run_for(0.2)
+    ch2 = [e[n.index('actuator_2')] for _, n, e in probe.commands if 'actuator_2' in n]
+    assert ch2 and all(f == 0.0 for f in ch2)
+    _plant(line, **{'sensor.fault_channel': 0})
+    # negative and NaN tension: the plant keeps its tension and counts them
+    for i, value in enumerate((-100.0, float('nan'))):
+        probe.tension_pub.publish(Float64(data=value))
+        probe.spin_until(lambda: probe.status and int(probe.status['rejected_tensions']) > i,
+                         10.0, f'the plant to reject the tension {value}')
+    assert float(probe.status['tension_n']) == pytest.approx(T600, abs=0.1)
+    # out-of-range and structural parameters are refused with a reason
+    for node, params in (('/strip_sim', {'eccentricity.amplitude_n': -1.0}),
+                         ('/strip_sim', {'sensor.offset_m': [0.0, 0.0]}),
+                         ('/strip_sim', {'mode': 'realtime'}),
+                         ('/strip_ppf_controller', {'k_ppf': -5.0})):
+        res = probe.set_params(node, **{k.replace('.', '__'): v for k, v in params.items()})
+        assert not res[0].successful and res[0].reason, (node, params)
+    probe.run_for(0.5)
+    forces = [f for _, _, efforts in probe.commands for f in efforts]
+    assert forces and all(math.isfinite(f) for f in forces)
+    probe.record_commands(False)
+    _control(line, 0.0, 0.0)
+    line.assert_alive()
