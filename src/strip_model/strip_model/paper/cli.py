@@ -101,7 +101,8 @@ def build_parser() -> argparse.ArgumentParser:
     _tension(p)
     p.add_argument('--curve-kgf', type=_positive_float, nargs=2, default=[400.0, 2000.0],
                    metavar=('LOW', 'HIGH'), help='K_crit curve tension range [kgf]')
-    p.add_argument('--curve-points', type=_count(2, 400), default=33, help='curve points')
+    p.add_argument('--curve-points', type=_count(2, 400), default=17,
+                   help='curve points (default 17)')
 
     p = sub.add_parser('root-locus', help='Fig. 13: root locus with PPF + integral control')
     _common(p, out_help)
@@ -111,7 +112,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--kint-units', choices=('si', 'mm'), default='si',
                    help='K_int in N/(m s) (si, default) or N/(mm s) (mm)')
     p.add_argument('--k-max', type=_positive_float, default=2550.0, help='largest K_PPF [N/m]')
-    p.add_argument('--points', type=_count(2, 2000), default=120, help='gains on the locus')
+    p.add_argument('--points', type=_count(2, 2000), default=80, help='gains on the locus')
 
     p = sub.add_parser('threshold', help='Fig. 11: threshold K_PPF against K_int')
     _common(p, out_help)

@@ -38,7 +38,7 @@ def crossing(a, b, c, omega_f, k_int_si, k_guess):
 
 def run_root_locus(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
                    filter_hz: float = 10.0, k_int: float = 10.0, k_max: float = 2550.0,
-                   n_k: int = 120, check_filters_hz=(1.0, 5.0, 10.0, 20.0, 30.0),
+                   n_k: int = 80, check_filters_hz=(1.0, 5.0, 10.0, 20.0, 30.0),
                    kint_units: str = 'si', progress: bool = False) -> dict:
     """Fig. 13: eigenvalues of eq. (59) as K_PPF goes 0..k_max, and the crossing gain for
     each filter frequency in check_filters_hz (same K_int)."""
@@ -54,8 +54,10 @@ def run_root_locus(params: StripParameters = StripParameters(), tension_kgf: flo
     kc_dc = k_crit_equal(red.dc_gain(t))
     wf = 2 * np.pi * filter_hz
     k_cross, root = crossing(a, b, c, wf, k_int_si, kc_dc)
+    # Dense just below the crossing, where the integrator roots meet the PPF-loop root.
     ks = np.unique(np.concatenate([np.linspace(0.0, k_max, n_k),
-                                   k_cross + np.linspace(-30.0, 30.0, 31)]))
+                                   k_cross * (1 - np.geomspace(1e-7, 2e-2, 40)),
+                                   k_cross * (1 + np.geomspace(1e-7, 1e-3, 6))]))
     ks = ks[(ks >= 0) & (ks <= k_max)]
     loci = []
     for k in context.progress(ks, progress, 'root locus'):
@@ -64,7 +66,10 @@ def run_root_locus(params: StripParameters = StripParameters(), tension_kgf: flo
     pole_ppf = -context.XI_F * wf + 1j * wf * np.sqrt(1 - context.XI_F ** 2)
     checks = []
     for f in context.progress(check_filters_hz, progress, 'crossing vs w_f'):
-        kf, rf = crossing(a, b, c, 2 * np.pi * f, k_int_si, kc_dc)
+        if f == filter_hz:
+            kf, rf = k_cross, root
+        else:
+            kf, rf = crossing(a, b, c, 2 * np.pi * f, k_int_si, kc_dc)
         checks.append({'filter_hz': float(f), 'k_cross_n_per_m': kf,
                        'crossing_root': [rf.real, rf.imag],
                        'rel_to_dc_k_crit': (kf - kc_dc) / kc_dc})

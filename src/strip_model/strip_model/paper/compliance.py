@@ -73,7 +73,23 @@ def run(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
     near_peak = db_full > (db_full.max(axis=0)[None, :] - 20.0)
     dev_peak = np.where(near_peak, dev, 0.0)
     j_f, j_o = np.unravel_index(np.argmax(dev_peak), dev.shape)
+    worst = dev.max(axis=1)
+    bad = np.nonzero(worst > 1.0)[0]
+    within_1db_hz = float(freqs[bad[0] - 1]) if bad.size and bad[0] > 0 else (
+        float(freqs[-1]) if not bad.size else 0.0)
+    q_check = []
+    for qq in sorted({q // 2, q, int(1.5 * q), 2 * q}):
+        if qq < 1:
+            continue
+        rq = context.reduced(params, t, q=qq, beta=beta)
+        hq = np.array([rq.transfer(2j * np.pi * f, t)[:, input_index] for f in freqs])
+        dq = np.abs(20 * np.log10(np.abs(hq)) - db_full)
+        q_check.append({'q': qq, 'max_deviation_db': float(dq.max()),
+                        'max_deviation_below_30_hz_db': float(dq[freqs <= 30.0].max())})
     return {
+        'within_1_db_up_to_hz': within_1db_hz,
+        'max_deviation_below_30_hz_db': float(dev[freqs <= 30.0].max()),
+        'q_sensitivity': q_check,
         'tension_kgf': float(tension_kgf), 'input': input_index + 1, 'q': q, 'beta_s': beta,
         'reduced_order': red.order, 'full_dof': context.model(params).n_dof,
         'freqs_hz': freqs.tolist(),

@@ -152,7 +152,7 @@ def max_real_eig(acl: np.ndarray) -> float:
 
 
 def crossing_gain(a, b, c, omega_f: float, k_int_si: float, k_guess: float,
-                  xi_f: float = XI_F, xtol: float = 1e-6, scan: int = 6) -> float:
+                  xi_f: float = XI_F, xtol: float = 1e-6, scan: int = 4) -> float:
     """K_PPF [N/m] where the first closed-loop root crosses into the right half plane.
 
     Checks stability at ``scan`` gains up to 0.98 k_guess, brackets the crossing in

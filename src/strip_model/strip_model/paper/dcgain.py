@@ -15,7 +15,7 @@ from . import context
 
 def run(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
         det_tensions_kgf=context.PAPER_TENSIONS_KGF, k_max: float = 6000.0, n_k: int = 301,
-        curve_kgf=(400.0, 2000.0), n_curve: int = 33, progress: bool = False) -> dict:
+        curve_kgf=(400.0, 2000.0), n_curve: int = 17, progress: bool = False) -> dict:
     """g beside eq. (62), det(I - K g) on [0, k_max] N/m, K_crit on a tension range [kgf]."""
     if not np.isfinite(k_max) or k_max <= 0:
         raise ValueError(f'k_max must be positive [N/m], got {k_max!r}')
@@ -26,8 +26,14 @@ def run(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
         raise ValueError(f'tension range must be 0 < low < high kgf, got {curve_kgf!r}')
     data = context.paper()
     fe = context.model(params)
-    t = context.tension_n(tension_kgf)
-    g = dc_gain(fe, t)
+    cache = {}
+
+    def g_at(kgf):
+        if kgf not in cache:
+            cache[kgf] = dc_gain(fe, context.tension_n(kgf))
+        return cache[kgf]
+
+    g = g_at(float(tension_kgf))
     out = {'tension_kgf': float(tension_kgf), 'g_m_per_n': g.tolist(),
            'k_crit_n_per_m': k_crit_equal(g),
            'alpha': det_polynomial(g).tolist(),
@@ -41,7 +47,7 @@ def run(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
     ks = np.linspace(0.0, k_max, n_k)
     dets = []
     for kgf in det_tensions_kgf:
-        gk = dc_gain(fe, context.tension_n(kgf))
+        gk = g_at(float(kgf))
         kc = k_crit_equal(gk)
         # det is a degree-5 polynomial in K with roots 1/lambda_i (eq. 50).
         roots = np.sort(1.0 / np.linalg.eigvalsh(gk))
@@ -52,12 +58,12 @@ def run(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
     calc = data['table3_kppf_at_instability']['calculation_5_to_20_hz']
     expt = data['table3_kppf_at_instability']['experiments']
     curve_t = np.linspace(lo, hi, n_curve)
-    curve_k = [k_crit_equal(dc_gain(fe, context.tension_n(kgf)))
+    curve_k = [k_crit_equal(g_at(float(kgf)))
                for kgf in context.progress(curve_t, progress, 'K_crit(T)')]
     table3 = []
     for kgf in context.PAPER_TENSIONS_KGF:
         key = f'{kgf:.0f}_kgf'
-        kc = k_crit_equal(dc_gain(fe, context.tension_n(kgf)))
+        kc = k_crit_equal(g_at(float(kgf)))
         row = {'tension_kgf': kgf, 'ours_n_per_m': kc, 'paper_calculated': calc[key],
                'rel_error': (kc - calc[key]) / calc[key],
                'experiments': {f: v[key] for f, v in expt.items()}}

@@ -68,18 +68,17 @@ def discrete_k_crit(params, tension_kgf, filter_hz, dt, form, k_guess):
 
     if radius(0.0) >= 0:
         raise ValueError('sampled open loop is not stable')
-    hi = 1.05 * k_guess
-    while radius(hi) < 0:
-        hi *= 2
-        if hi > 1e9:
-            raise ValueError('no stability limit found')
-    lo = 0.0
-    for k in np.linspace(0.0, hi, 41)[1:]:
+    lo, hi = 0.0, 1.05 * k_guess
+    for k in np.linspace(0.0, 0.95 * k_guess, 8)[1:]:  # no earlier instability
         if radius(k) >= 0:
             hi = k
             break
         lo = k
-    return float(brentq(radius, lo, hi, xtol=1e-6 * k_guess))
+    while radius(hi) < 0:
+        lo, hi = hi, 2 * hi
+        if hi > 1e9:
+            raise ValueError('no stability limit found')
+    return float(brentq(radius, lo, hi, xtol=1e-7 * k_guess))
 
 
 def run(params: StripParameters = StripParameters(), dt: float = 1e-3,

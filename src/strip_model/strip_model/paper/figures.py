@@ -29,7 +29,8 @@ def mode_shapes(res: dict, out: Path) -> str:
     n = len(sh['w'])
     cols = 3
     rows = int(np.ceil(n / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(9, 4.6 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(9, 5.2 * rows), squeeze=False)
+    fig.subplots_adjust(hspace=0.45, wspace=0.35)
     x, y = np.array(sh['x_m']), np.array(sh['y_m'])
     for i, ax in enumerate(axes.flat):
         if i >= n:
@@ -148,14 +149,13 @@ def root_locus(res: dict, out: Path) -> str:
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.8))
     ks = np.array(res['locus_k'])
     norm = mcolors.Normalize(0, ks.max())
-    for k, pts in zip(ks, res['locus']):
-        p = np.array(pts)
-        for ax in (a1, a2):
-            if k > res['k_cross_n_per_m']:
-                ax.scatter(p[:, 0], p[:, 1], s=3, c='r')
-            else:
-                ax.scatter(p[:, 0], p[:, 1], s=3, c=np.full(len(p), k), cmap='viridis',
-                           norm=norm)
+    pts = np.array([z for pts in res['locus'] for z in pts])
+    kk = np.concatenate([np.full(len(p), k) for k, p in zip(ks, res['locus'])])
+    beyond = kk > res['k_cross_n_per_m']
+    for ax in (a1, a2):
+        ax.scatter(pts[~beyond, 0], pts[~beyond, 1], s=3, c=kk[~beyond], cmap='viridis',
+                   norm=norm)
+        ax.scatter(pts[beyond, 0], pts[beyond, 1], s=3, c='r')
     pole = res['ppf_pole']
     a1.plot([pole[0]] * 2, [pole[1], -pole[1]], 'kx', ms=9, label='PPF filter poles')
     a1.set_xlim(-100, 5)
@@ -164,8 +164,10 @@ def root_locus(res: dict, out: Path) -> str:
     root = res['crossing_root']
     a2.plot([root[0]] * 2, [root[1], -root[1]], 'r*', ms=12,
             label=f"crossing at K = {res['k_cross_n_per_m']:.2f} N/m")
-    span = max(1.5 * root[1], 0.05)
-    a2.set_xlim(-1.5 * span / 40 - 0.004, 0.002)
+    span = max(1.6 * root[1], 0.05)
+    near = pts[(np.abs(pts[:, 1]) < span) & (pts[:, 0] > -1.0)]
+    left = near[:, 0].min() if near.size else -0.05
+    a2.set_xlim(1.1 * left, -0.08 * left)
     a2.set_ylim(-span, span)
     a2.set_title(f"(b) around the integrator poles, K_int = {res['k_int']:g} "
                  f"({res['kint_units']})", fontsize=9)
@@ -233,7 +235,7 @@ def vibration(res: dict, out: Path) -> list:
         ax.axis('off')
     fig.suptitle(f"Vibration under F_d = sin(2 pi {res['f_d_hz']:g} t) N at all five "
                  f"actuators, {res['tension_kgf']:.0f} kgf (Fig. 14)", fontsize=10)
-    fig.tight_layout()
+    fig.subplots_adjust(hspace=0.45, wspace=0.3)
     first = _save(fig, out / 'fig14_vibration.png')
     fig, axes = plt.subplots(rows, cols, figsize=(9, 3.4 * rows), squeeze=False)
     styles = {'all': 'C0-', 'actuator_1': 'C1--', 'uniform': 'C2-.'}
@@ -251,7 +253,7 @@ def vibration(res: dict, out: Path) -> list:
         ax.axis('off')
     fig.suptitle('Where the disturbance enters: max amplitude relative to the uncontrolled '
                  'strip', fontsize=10)
-    fig.tight_layout()
+    fig.subplots_adjust(hspace=0.45, wspace=0.3)
     return [first, _save(fig, out / 'fig14_entries.png')]
 
 
@@ -268,7 +270,8 @@ def discrete(res: dict, out: Path) -> list:
               'paper_eq65': 'C3-'}
     for form in blk['forms']:
         a1.semilogx(f, form['db'], styles[form['form']], label=form['form'])
-        a2.semilogx(f, form['phase_deg'], styles[form['form']])
+        a2.semilogx(f, np.degrees(np.unwrap(np.radians(form['phase_deg']))),
+                    styles[form['form']])
     a1.set_ylabel('|H_PPF| [dB]')
     a1.set_title(f"Discrete PPF (eqs. 64-65), w_f = 2 pi {blk['filter_hz']:g} rad/s, "
                  f"T = {res['dt_s'] * 1e3:g} ms", fontsize=10)

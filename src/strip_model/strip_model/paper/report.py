@@ -73,33 +73,48 @@ def section_modes(res, figs, csvs) -> str:
 
 
 def section_compliance(res, figs, csvs) -> str:
-    return '\n'.join([
+    full = np.array(res['full_db'])
+    f = np.array(res['freqs_hz'])
+    o = res['max_deviation_output'] - 1
+    below_peak = full[o].max() - full[o][np.argmin(np.abs(f - res['max_deviation_at_hz']))]
+    lines = [
         '## 2. Compliance of the full and the reduced model (Figs. 6 and 8)\n',
         f"Input {res['input']} (edge actuator) to outputs 1-5 at {res['tension_kgf']:.0f} kgf, "
         f"Rayleigh damping D = beta K with beta = {res['beta_s']:g} s (section 2.5). Full "
         f"model: {res['full_dof']} free DOFs, evaluated exactly by the complete modal sum "
         '(stiffness-proportional damping is diagonalized by the undamped modes). Reduced: '
-        f"q = {res['q']} Krylov vectors per input (eqs. 14-20), {res['reduced_order']} "
-        'states in all.\n',
+        f"q = {res['q']} Krylov vectors per input expanded at s = 0 (eqs. 14-20), "
+        f"{res['reduced_order']} states in all.\n",
         '| quantity | value |', '|---|---|',
-        f"| largest deviation anywhere, 0-{res['freqs_hz'][-1]:g} Hz | "
-        f"{res['max_deviation_db']:.3f} dB at {res['max_deviation_at_hz']:.2f} Hz, output "
-        f"{res['max_deviation_output']} |",
-        f"| largest deviation within 20 dB of each channel's peak | "
-        f"{res['max_deviation_near_peaks_db']:.2e} dB at "
-        f"{res['max_deviation_near_peaks_at_hz']:.2f} Hz, output "
-        f"{res['max_deviation_near_peaks_output']} |",
+        f"| all five outputs within 1 dB of the full model | 0 to "
+        f"{res['within_1_db_up_to_hz']:.2f} Hz |",
+        f"| largest deviation, 0-30 Hz | {res['max_deviation_below_30_hz_db']:.3f} dB |",
+        f"| largest deviation, 0-{f[-1]:g} Hz | {res['max_deviation_db']:.2f} dB at "
+        f"{res['max_deviation_at_hz']:.2f} Hz, output {res['max_deviation_output']} "
+        f"({below_peak:.0f} dB below that channel's peak) |",
         f"| DC gain y1/u1, full / reduced [m/N] | {res['dc_gain_full_m_per_n'][0]:.6e} / "
         f"{res['dc_gain_reduced_m_per_n'][0]:.6e} |", '',
-        _fig(figs),
-        '**What matches, what differs.** As in Fig. 8 the two curves lie on top of each other '
-        'over the whole 0-50 Hz band; u1 acts most on the collocated y1 (Fig. 6). The only '
-        'visible differences are at the bottom of deep anti-resonance notches of the far '
-        'outputs, where a tiny absolute error is a large ratio; near the resonances the '
-        'models agree to round-off. The paper gives no numbers for these figures, so the '
-        'comparison is of shape: peaks at the Table 2 frequencies of the modes seen by '
-        'actuator 1.\n',
-        f"Data: {', '.join(csvs)}.\n"])
+        'Dependence on q (vectors per input):\n',
+        f'| q | largest deviation 0-{f[-1]:g} Hz [dB] | largest deviation 0-30 Hz [dB] |',
+        '|---|---|---|']
+    for qc in res['q_sensitivity']:
+        lines.append(f"| {qc['q']} | {qc['max_deviation_db']:.3f} | "
+                     f"{qc['max_deviation_below_30_hz_db']:.2e} |")
+    lines += [
+        '', _fig(figs),
+        '**What matches, what differs.** As in Figs. 6 and 8, u1 acts most on the collocated '
+        'y1, and the reduced model lies on the full one through the first modes (the ones '
+        "that decide K_crit and the 5 Hz response). Unlike the paper's claim of a match "
+        'over the whole 0-50 Hz band, with q = 16 per input our reduced cross-transfer '
+        f"functions drift above about {res['within_1_db_up_to_hz']:.0f} Hz, by up to "
+        f"{res['max_deviation_db']:.1f} dB near anti-resonances of the far outputs, "
+        'where the response is 30-60 dB below the peak: a one-point (s = 0) Krylov basis '
+        'matches q moments of an off-diagonal transfer function and 2q of a collocated one, '
+        'so its accuracy falls with frequency. The collocated y1 stays within a fraction of '
+        'a dB. Doubling q removes the drift (table above). The paper gives no numbers for '
+        'these figures, so the comparison is of shape.\n',
+        f"Data: {', '.join(csvs)}.\n"]
+    return '\n'.join(lines)
 
 
 def section_dcgain(res, figs, csvs) -> str:
@@ -258,31 +273,17 @@ def section_vibration(res, figs, csvs) -> str:
                      f"{s['simulated_max_m'] * 1e3:.4f} mm | "
                      f"{s['frequency_response_max_m'] * 1e3:.4f} mm | "
                      f"{_pct(s['rel_difference'])} |")
-    c20 = [c for c in res['curves'] if c['filter_hz'] == 20.0]
-    rise = ''
-    if c20:
-        amp20 = np.array(c20[0]['all']['relative_to_open_loop'])
-        rise = (f" At 20 Hz the amplitude rises to {amp20.max():.2f} x the open loop "
-                f"(at K/K_crit = {res['ratios'][int(np.argmax(amp20))]:.2f}) before it "
-                'falls again.')
     lines += ['', _fig(figs),
-              '**What matches, what differs.** The ordering of Fig. 14 holds: a 1 Hz filter '
-              'barely helps (its output is small at 5 Hz), the 5 Hz filter (matched to the '
-              'disturbance) does best, 10 Hz helps less than 5 Hz, and 20 Hz makes things '
-              'worse before it helps: the 20 Hz filter adds almost no phase at 5 Hz, so '
-              'the positive position feedback acts as a negative stiffness there, lowering '
-              'the first natural frequency toward the disturbance.' + rise + ' The paper '
-              'says 10 Hz performs almost like 5 Hz; ours is clearly weaker at 10 Hz, which '
-              "depends on how strongly the strip's own damping is modelled (beta only, no "
-              'air damping). The paper shows no numbers on the y axis, so only the shapes '
-              'are compared. The entry matters for the size of the effect: a load at one '
-              'edge actuator or a uniform pressure gives a different distribution over the '
-              'channels, but the same ordering of the filter frequencies. The time '
-              'simulation agrees with the frequency response within '
+              '**What matches, what differs.** ' + _vibration_findings(res) + ' The '
+              'paper shows no numbers on its y axis, so only the shapes are compared. The '
+              'entry changes the size of the effect (a load at one edge actuator excites '
+              'the channels unevenly; a uniform pressure behaves like the five in-phase '
+              'forces) but not the ordering of the filter frequencies. The time simulation '
+              'agrees with the frequency response within '
               f"{100 * res['max_abs_rel_difference']:.1f} %; the difference is the sampled "
               "loop's extra delay (ZOH plus the filter's one-sample numerator), which grows "
-              'with the gain. K_crit is the same for every filter frequency: every curve is '
-              'stable up to K/K_crit = 1.\n',
+              'with the gain. Every curve is stable up to K/K_crit = 1, whatever w_f: the '
+              'limit does not depend on the filter frequency, as the paper says.\n',
               f"Data: {', '.join(csvs)}.\n"]
     return '\n'.join(lines)
 
@@ -339,6 +340,32 @@ def section_discrete(res, figs, csvs) -> str:
               'z^-1) (backward Euler), which matches -K_int/s at low frequency.\n',
               f"Data: {', '.join(csvs)}.\n"]
     return '\n'.join(lines)
+
+
+def _vibration_findings(res) -> str:
+    """Per filter: does the vibration fall steadily, or rise first (Fig. 14(d))?"""
+    ratios = np.array(res['ratios'])
+    parts = []
+    for c in res['curves']:
+        rel = np.array(c['all']['relative_to_open_loop'])
+        peak = int(np.argmax(rel))
+        text = f"w_f = {c['filter_hz']:g} Hz: "
+        if rel[peak] > 1.01:
+            text += (f'rises to {rel[peak]:.2f} x the open loop at K/K_crit = '
+                     f'{ratios[peak]:.2f}, then falls to {rel[-1]:.2f} x')
+        else:
+            text += f'falls steadily to {rel[-1]:.2f} x the open loop'
+        parts.append(text)
+    return ('With the disturbance at all five actuators: ' + '; '.join(parts) + '. As in '
+            'the paper, the 1 Hz filter barely helps, the filter matched to the disturbance '
+            '(5 Hz) does best and reduces the vibration steadily, and a filter above the '
+            'disturbance frequency shows a temporary increase: it adds little phase at 5 Hz, '
+            'so positive position feedback acts there as a negative stiffness and moves the '
+            'first mode (7.3 Hz) down through 5 Hz before the added damping wins. The paper '
+            'sees that increase only at 20 Hz and calls 10 Hz almost as good as 5 Hz; ours '
+            'rises at 10 Hz too. The size of the hump depends on the modelled damping '
+            '(Rayleigh beta only, no air damping) and on the amplitude measure, which the '
+            'paper does not define.')
 
 
 PARTS = {

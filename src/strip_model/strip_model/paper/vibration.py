@@ -66,6 +66,22 @@ def amplitude(a, b, c, k_ppf, omega_f, f_d_hz, k_int_si=0.0, n_act=5) -> np.ndar
     return np.abs(loop.c @ x)
 
 
+def io_decay(loop: context.ClosedLoop, rel_floor: float = 1e-8) -> float:
+    """Slowest decay rate [1/s] among closed-loop modes that the disturbance reaches and
+    the sensors see (relative residue above rel_floor).
+
+    The block form of eq. (17) holds one copy of each strip mode per input block; the
+    copies no input combination reaches keep their open-loop eigenvalues (the slowest,
+    about 1/s, are first-mode copies) but never show in the response.
+    """
+    lam, vec = np.linalg.eig(loop.a)
+    left = np.linalg.inv(vec)
+    residue = (np.abs(loop.c @ vec).max(axis=0) * np.abs(left @ loop.b_dist).max(axis=1)
+               / np.abs(lam))
+    seen = residue > rel_floor * residue.max()
+    return float(-lam.real[seen].max())
+
+
 def simulate(red, tension_n, k_ppf, filter_hz, f_d_hz, entry, dt, duration_s, fit_s,
              k_int_si=0.0):
     """Time simulation: sensor amplitudes [m] fitted over the last fit_s seconds."""
@@ -138,10 +154,11 @@ def run(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
     for f, r in context.progress(list(checks), progress, 'time simulations'):
         if not 0 <= r < 1:
             raise ValueError(f'check ratio must be in [0, 1), got {r!r}')
-        loop = context.closed_loop(a, b, c, r * kc, 2 * np.pi * f, k_int, n_act=n_act)
-        decay = -context.max_real_eig(loop.a)
+        loop = context.closed_loop(a, b, c, r * kc, 2 * np.pi * f, k_int, n_act=n_act,
+                                   b_dist=_entry_matrix(b, n_act))
+        decay = io_decay(loop)
         fit_s = 2.0
-        duration = float(min(max(12.0 / decay, 4.0), 40.0)) + fit_s
+        duration = float(min(max(8.0 / decay, 4.0), 40.0)) + fit_s
         sim = simulate(red, t, r * kc, f, f_d_hz, check_entry, dt, duration, fit_s, k_int)
         freq = amplitude(a, b, c, r * kc, 2 * np.pi * f, f_d_hz, k_int, n_act)[
             :, ENTRIES.index(check_entry)]
