@@ -27,6 +27,9 @@ parameters:
   strip_ppf_controller:    # docs/controller.md
     filter_frequency_hz: 5.0
     k_int: 10.0
-  gain_scheduler: {}       # docs/scheduler.md
+  gain_scheduler:          # docs/scheduler.md
+    margin: 0.8
+    tension_min_n: 3922.66   # 400 kgf: the plant's modelled range
+    tension_max_n: 14709.98  # 1500 kgf
   strip_scenario:
     tension_period_s: 0.01

@@ -1,0 +1,126 @@
+"""Whole graph with the gain scheduler (lockstep): gain transport on tension steps (3) and
+the instability guard against a plant whose true limit is below the scheduler's (7).
+
+The plant has the electromagnet pair with a 0.53 A bias: k_neg = 374 N/m, so its true
+limit at 600 kgf is K_crit - k_neg = 2126 N/m, 15 % below the 2500 N/m of the ideal
+model the scheduler is told.  At margin 0.8 the loop is still stable (2000 N/m); at
+margin 0.95 (2375 N/m) it diverges and the guard must stop it before contact.
+"""
+
+import numpy as np
+import pytest
+from conftest import Graph
+
+pytestmark = [pytest.mark.ros, pytest.mark.graph]
+
+KGF = 9.80665
+GAIN_LATENCY_S = 0.2   # a new gain must reach every controller within this (simulated)
+BIAS_A = 0.53
+
+
+@pytest.fixture(scope='module')
+def line(module_ros_env, tmp_path_factory):
+    from rcl_interfaces.msg import ParameterEvent
+    from rclpy.qos import qos_profile_parameter_events
+    env, domain = module_ros_env
+    g = Graph(tmp_path_factory.mktemp('sched'), env, domain)
+    try:
+        g.start({
+            'strip_sim': ('strip_sim', {
+                'mode': 'lockstep', 'lockstep.startup_timeout_s': 60.0, 'status_period_s': 0.2,
+                'publish.truth_every': 5, 'actuator_model': 'electromagnet',
+                'bias_current_a': BIAS_A}),
+            'strip_ppf_controller': ('strip_ppf_controller', {
+                'use_sim_time': True, 'channels': [1, 2, 3, 4, 5], 'k_int': 0.0}),
+            'gain_scheduler': ('gain_scheduler', {
+                'use_sim_time': True, 'controller_nodes': ['/strip_ppf_controller'],
+                'rise_hold_s': 0.0, 'rise_rate_n_per_m_s': 1e6, 'rise_deadband_n': 0.0,
+                'actuator_model': 'ideal', 'magnet_negative_stiffness_n_per_m': 0.0,
+                'tension_min_n': 400 * KGF, 'tension_max_n': 1500 * KGF}),
+        })
+        g.events = []
+        g.schedule = {}
+
+        def on_event(msg):
+            if msg.node.endswith('strip_ppf_controller'):
+                for p in msg.changed_parameters:
+                    if p.name == 'k_ppf':
+                        g.events.append((msg.stamp.sec + msg.stamp.nanosec * 1e-9,
+                                         p.value.double_value))
+
+        def on_schedule(msg):
+            g.schedule = {kv.key: kv.value for kv in msg.values}
+
+        from diagnostic_msgs.msg import DiagnosticStatus
+
+        from strip_ros_common import qos, topics
+        g.probe.node.create_subscription(ParameterEvent, '/parameter_events', on_event,
+                                         qos_profile_parameter_events)
+        g.probe.node.create_subscription(DiagnosticStatus, topics.SCHEDULE, on_schedule,
+                                         qos.latched())
+        g.probe.tension_pub.publish(__import__('std_msgs.msg', fromlist=['Float64'])
+                                    .Float64(data=600 * KGF))
+        g.probe.wait_sim(1.0, timeout_s=90.0)
+        g.probe.spin_until(lambda: g.schedule.get('k_applied'), 20.0, 'a schedule')
+        yield g
+    finally:
+        codes = g.stop()
+    assert codes.get('strip_sim') == 0, f'unclean exit of the plant: {codes}'
+
+
+def _tension(line, kgf: float) -> float:
+    from std_msgs.msg import Float64
+    t = line.probe.sim_time
+    line.probe.tension_pub.publish(Float64(data=kgf * KGF))
+    return t
+
+
+def _gain_after(line, t0: float, predicate, timeout_s: float = 20.0):
+    """First k_ppf change at or after simulated time t0 whose value satisfies predicate."""
+    def found():
+        return next(((t, v) for t, v in line.events if t >= t0 and predicate(v)), None)
+    return line.probe.spin_until(found, timeout_s, 'a k_ppf change on the controller')
+
+
+def test_new_gain_reaches_the_controllers_on_tension_steps(line):
+    kc600 = float(line.probe.status['k_crit_ideal_n_per_m'])
+    line.probe.run_for(1.0)
+    t0 = _tension(line, 1300)
+    t, k = _gain_after(line, t0, lambda v: v > 0.79 * 5143.0)
+    assert t - t0 <= GAIN_LATENCY_S, (t - t0, k)
+    assert k == pytest.approx(0.8 * 5143.0, rel=0.01)
+    line.probe.run_for(2.0)
+    t0 = _tension(line, 600)
+    t, k = _gain_after(line, t0, lambda v: v < 0.81 * kc600)
+    assert t - t0 <= GAIN_LATENCY_S, (t - t0, k)
+    t, z = line.probe.run_for(4.0)
+    assert line.probe.status['contact'] == 'none'
+    peak = np.abs(z).max(axis=1)
+    assert peak[t - t[0] > 3.0].max() < 2.0 * peak[t - t[0] < 1.0].max()  # not growing
+    assert line.schedule.get('guard_tripped') == 'False', line.schedule.get('guard_reason')
+    line.assert_alive()
+
+
+def test_guard_quiet_on_normal_steps_and_trips_before_contact(line):
+    res = line.probe.set_params('/strip_sim', **{'air_knife.enabled': True})
+    assert res[0].successful
+    for kgf in (800, 600):
+        _tension(line, kgf)
+        line.probe.run_for(3.0)
+    assert line.schedule.get('guard_tripped') == 'False', line.schedule.get('guard_reason')
+    res = line.probe.set_params('/strip_sim', **{'air_knife.enabled': False})
+    # the scheduler is told the ideal model: at margin 0.95 it commands 2375 N/m, above
+    # the plant's true limit of 2126 N/m
+    k_true = float(line.probe.status['k_crit_true_n_per_m'])
+    assert k_true == pytest.approx(2499.7 - 563.3 * (BIAS_A / 0.65) ** 2, abs=2.0)
+    res = line.probe.set_params('/gain_scheduler', margin=0.95)
+    assert res[0].successful, res[0].reason
+    line.probe.spin_until(lambda: line.schedule.get('guard_tripped') == 'True'
+                          or line.probe.status['contact'] != 'none', 120.0, 'the guard')
+    assert line.probe.status['contact'] == 'none', line.probe.status['contact']
+    t, z = line.probe.run_for(4.0)
+    assert line.probe.status['contact'] == 'none'
+    peak = np.abs(z).max(axis=1)
+    assert peak[t - t[0] > 3.0].max() < peak[t - t[0] < 1.0].max() + 1e-4  # decaying
+    assert float(line.schedule['k_applied']) < k_true
+    line.assert_alive()
