@@ -161,7 +161,7 @@ def reduced():
     return reduce(build_fe_model(), [T600, T800], q=6)
 
 
-def simulate(reduced, gain_of_t, tension_of_t=lambda t: T600, seconds=4.0, seed=1,
+def simulate(reduced, gain_of_t, tension_of_t=lambda t: T600, seconds=3.5, seed=1,
              disturbance_n=2.0, noise_n=0.5, filter_hz=5.0, onset_s=0.5):
     """Five channels + guard on the ZOH strip; 5 Hz eccentricity and air-knife noise.
 
@@ -233,15 +233,18 @@ def test_guard_does_not_trip_on_normal_operation(reduced, limits, case):
 
 
 @pytest.mark.parametrize('seed', [1, 2])
-@pytest.mark.parametrize('ratio', [1.1, 1.3])
+@pytest.mark.parametrize('ratio', [1.1, 1.3, 2.0])
 def test_guard_trips_on_instability_before_the_magnet(reduced, ratio, seed):
     """Gain wrong by `ratio` (e.g. tension meter reading high) from t = 1.5 s."""
     k600 = k_crit_reduced(reduced, T600)
     guard, peak, final = simulate(reduced, lambda t: (ratio if t > 1.5 else 0.8) * k600,
-                                  seconds=4.5, seed=seed)
+                                  seconds=3.6, seed=seed)
     assert guard.tripped
     assert guard.trip.time_s > 1.5
     assert peak < 6.5e-3  # 15 mm to the magnet
+    if ratio <= 1.3:
+        assert peak < 3e-3  # caught by the growth tests, not only the excursion limit
+        assert 'grew' in guard.trip.reason
     assert final < peak + 1e-3  # after the cut the loop is stable again
     assert 'channel' in guard.trip.reason
 

@@ -96,6 +96,9 @@ PARAMETERS = {
                                 False),
     'guard_growth_factor': (1.4, 'least total growth over those windows [-]', (1.001, 1000.0),
                             False),
+    'guard_fast_window_growth': (1.3, 'two consecutive windows growing at least this much '
+                                 '(steadily, from above the floor) trip at once [-]',
+                                 (1.001, 100.0), False),
     'guard_floor_m': (0.5e-3, 'envelopes below this [m] never trip (noise)', (0.0, 0.1),
                       False),
     'guard_excursion_limit_m': (6e-3, '|displacement| beyond this [m] trips at once',
@@ -153,7 +156,8 @@ def guard_settings(values: dict) -> GuardSettings:
                          growth_factor=values['guard_growth_factor'],
                          floor_m=values['guard_floor_m'],
                          excursion_limit_m=values['guard_excursion_limit_m'],
-                         trip_gain_fraction=values['guard_trip_gain_fraction'])
+                         trip_gain_fraction=values['guard_trip_gain_fraction'],
+                         fast_window_growth=values['guard_fast_window_growth'])
 
 
 class ControllerLink:

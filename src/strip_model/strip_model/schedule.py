@@ -364,7 +364,10 @@ class GuardSettings:
     previous; ``growth_factor``: total growth over those windows; ``floor_m``: envelopes
     below it never trip (noise); ``excursion_limit_m``: |w| beyond it trips at once (the
     magnets are ``nominal_gap`` = 15 mm away); ``trip_gain_fraction``: K_PPF after a trip,
-    as a fraction of the gain at the trip.
+    as a fraction of the gain at the trip; ``fast_window_growth``: two consecutive windows
+    each growing at least this much, the second at least as fast as the first, trip
+    without waiting for ``growth_windows`` (a fast divergence), if the first of them is
+    already above ``floor_m`` and the growth is steady (second ratio <= first ratio^3).
     """
 
     window_s: float = 0.2
@@ -374,6 +377,7 @@ class GuardSettings:
     floor_m: float = 0.5e-3
     excursion_limit_m: float = 6e-3
     trip_gain_fraction: float = 0.25
+    fast_window_growth: float = 1.3
 
     def __post_init__(self) -> None:
         _number('window_s [s]', self.window_s, 0.0, 10.0, open_low=True)
@@ -385,6 +389,7 @@ class GuardSettings:
         _number('floor_m [m]', self.floor_m, 0.0, 1.0)
         _number('excursion_limit_m [m]', self.excursion_limit_m, 0.0, 1.0, open_low=True)
         _number('trip_gain_fraction', self.trip_gain_fraction, 0.0, 1.0)
+        _number('fast_window_growth', self.fast_window_growth, 1.0, 100.0, open_low=True)
 
 
 @dataclass
@@ -419,7 +424,7 @@ class InstabilityGuard:
         self._window_start = None
         self._last_t = None
         self._peak = np.zeros(self.n_channels)
-        self._envelopes = deque(maxlen=self.settings.growth_windows + 1)
+        self._envelopes = deque(maxlen=max(self.settings.growth_windows + 1, 3))
 
     def reset(self) -> None:
         """Clear a latched trip (operator action) and the windows."""
@@ -457,6 +462,20 @@ class InstabilityGuard:
 
     def _check_growth(self, t_s: float) -> GuardTrip | None:
         s = self.settings
+        if len(self._envelopes) >= 3:
+            env = np.array(list(self._envelopes)[-3:])
+            with np.errstate(divide='ignore', invalid='ignore'):
+                r1, r2 = env[1] / env[0], env[2] / env[1]
+            # growing from a level above the noise, steadily (r1 <= r2 <= r1^3): a
+            # disturbance switched on jumps once from the noise level
+            fast = (r1 >= s.fast_window_growth) & (r2 >= r1) & (r2 <= r1 ** 3) & \
+                (env[1] >= s.floor_m)
+            if np.any(fast):
+                ch = int(np.argmax(np.where(fast, env[2], -1.0)))
+                return self._latch(f'channel {ch + 1}: vibration envelope grew x{r1[ch]:.1f} '
+                                   f'then x{r2[ch]:.1f} in two {s.window_s:g} s windows to '
+                                   f'{env[2, ch] * 1e3:.2f} mm: loop diverging', ch, t_s,
+                                   env[2, ch])
         if len(self._envelopes) <= s.growth_windows:
             return None
         env = np.array(self._envelopes)  # (n+1, channels)

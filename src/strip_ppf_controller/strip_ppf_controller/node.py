@@ -205,9 +205,10 @@ class PpfControllerNode(Node):
         return SetParametersResult(successful=not reason, reason=reason)
 
     def _after_set_parameters(self, params) -> None:
-        for p in params:
-            if p.name in self._values:
-                self._values[p.name] = p.value
+        changed = [p for p in params
+                   if p.name in self._values and self._values[p.name] != p.value]
+        for p in changed:
+            self._values[p.name] = p.value
         for ch in self.channels:
             new = self._settings(self._values, ch.number)
             changes = {f: getattr(new, f) for f in ('k_ppf', 'filter_frequency_hz',
@@ -216,8 +217,13 @@ class PpfControllerNode(Node):
                        if getattr(new, f) != getattr(ch.controller.settings, f)}
             if changes:
                 ch.controller.configure(**changes)
-        names = ', '.join(f'{p.name}={p.value}' for p in params)
-        self.get_logger().info(f'parameters changed: {names}')
+        if not changed:
+            return  # e.g. the scheduler re-sending the same gain
+        text = 'parameters changed: ' + ', '.join(f'{p.name}={p.value}' for p in changed)
+        if all(p.name == 'k_ppf' for p in changed):  # the scheduler ramps at 10 Hz
+            self.get_logger().info(text, throttle_duration_sec=1.0)
+        else:
+            self.get_logger().info(text)
 
     # --- control path ------------------------------------------------------------------
     def _gap_index(self, names) -> dict:
