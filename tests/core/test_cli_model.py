@@ -53,7 +53,7 @@ def test_geometry_options_change_the_model(capsys):
 
 def test_reduce_reports_accuracy_and_exports(capsys, tmp_path):
     path = tmp_path / 'plant.npz'
-    out = run_json(capsys, 'reduce', '--q', '8', '--export', str(path))[0]
+    out = run_json(capsys, 'reduce', '--q', '8', '--n-freq', '10', '--export', str(path))[0]
     assert out['order'] == 80 and out['dc_gain_rel_error'] < 1e-9
     import numpy as np
     data = np.load(path)

@@ -28,7 +28,7 @@ def test_tensioned_string_limit():
     t = kgf_to_n(600)
     errors = []
     for ny in (30, 60):
-        p = StripParameters(youngs_modulus_pa=2e6, prestress='uniaxial', mesh_ny=ny)
+        p = StripParameters(youngs_modulus_pa=2e7, prestress='uniaxial', mesh_ny=ny)
         f1 = solve_modes(build_fe_model(p), t, 1)[0][0]
         string = np.sqrt(t / (p.density_kg_m3 * p.thickness_m * p.width_m)) / (2 * p.length_m)
         errors.append((f1 - string) / string)

@@ -81,6 +81,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--q', type=int, default=16, help='Krylov vectors per input (default 16)')
     p.add_argument('--beta', type=float, default=1e-3, help='Rayleigh beta [s] (default 1e-3)')
     p.add_argument('--f-max-hz', type=float, default=50.0, help='band checked (default 50)')
+    p.add_argument('--n-freq', type=int, default=101,
+                   help='frequencies checked in the band (default 101)')
     p.add_argument('--dt', type=float, default=1e-3, help='step for --export [s]')
     p.add_argument('--export', metavar='FILE.npz',
                    help='write A, B, C (continuous) and Ad, Bd (exact ZOH at --dt)')
@@ -153,7 +155,9 @@ def _reduce(model, args, tension_n):
     mr, mf = reduced.moments(tension_n, n_mom), full_moments(model, tension_n, n_mom)
     moment_err = [float(np.abs(mr[k] - mf[k]).max() / np.abs(mf[k]).max())
                   for k in range(n_mom)]
-    freqs = np.linspace(0.0, args.f_max_hz, 201)[1:]
+    if not 2 <= args.n_freq <= 5000:
+        raise ValueError(f'--n-freq must be 2..5000, got {args.n_freq}')
+    freqs = np.linspace(0.0, args.f_max_hz, args.n_freq + 1)[1:]
     h_full = full_frequency_response(model, freqs, tension_n, rayleigh_beta=args.beta)
     h_red = reduced.frequency_response(freqs, tension_n)
     rel = np.abs(h_full - h_red).max(axis=0) / np.abs(h_full).max(axis=0)

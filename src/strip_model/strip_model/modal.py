@@ -44,7 +44,13 @@ def solve_modes(model: StripFEModel, tension_n: float, n_modes: int = 20):
     Raises BucklingError when K(T) is not positive definite.
     """
     k = model.stiffness(tension_n)
-    vals, vecs = spla.eigsh(k, k=n_modes, M=model.mass, sigma=0.0, which='LM')
+    try:
+        lu = model.factorize(tension_n)
+    except ValueError as exc:
+        raise BucklingError(str(exc)) from None
+    inverse = spla.LinearOperator(k.shape, matvec=lu.solve, dtype=float)
+    vals, vecs = spla.eigsh(k, k=n_modes, M=model.mass, sigma=0.0, which='LM',
+                            OPinv=inverse)
     order = np.argsort(vals)
     vals, vecs = vals[order], vecs[:, order]
     if vals[0] <= 0:

@@ -39,32 +39,45 @@ def ppf_transfer(form: str, omega_f: float, dt: float):
     return _tf(*ppf_discrete(omega_f, context.XI_F, dt, form), dt)
 
 
-def discrete_k_crit(params, tension_kgf, filter_hz, dt, form, k_guess):
-    """Largest equal K_PPF [N/m] with the sampled loop stable (spectral radius < 1)."""
+def sampled_loop(ad, bd, c, k_ppf, filter_hz, dt, form='dc_matched', n_act=5):
+    """Sampled closed loop: ZOH strip (ad, bd: actuators first) with five discrete PPF
+    channels u[k] = K_PPF p[k] (eq. 64), all at scan time dt [s].
+
+    Returns (A_cl, B_cl, C_cl): the state [x; filter states], B_cl maps a ZOH input on
+    the plant's inputs (all columns of bd) into it, C_cl gives the sensors [m].
+    """
     import warnings
 
-    from scipy.optimize import brentq
     from scipy.signal import BadCoefficients, tf2ss
+
+    num, den = ppf_discrete(2 * np.pi * filter_hz, context.XI_F, dt, form)
+    with warnings.catch_warnings():  # the leading zero of b0 z^0 is intended
+        warnings.simplefilter('ignore', BadCoefficients)
+        ac, bc, cc, dc = tf2ss(num, den)
+    eye = np.eye(n_act)
+    a_c, b_c, c_c, d_c = (np.kron(eye, m) for m in (ac, bc, cc, dc))
+    bu = bd[:, :n_act]
+    top = np.hstack([ad + k_ppf * bu @ d_c @ c, k_ppf * bu @ c_c])
+    bottom = np.hstack([b_c @ c, a_c])
+    a_cl = np.vstack([top, bottom])
+    b_cl = np.vstack([bd, np.zeros((a_c.shape[0], bd.shape[1]))])
+    c_cl = np.hstack([c, np.zeros((c.shape[0], a_c.shape[0]))])
+    return a_cl, b_cl, c_cl
+
+
+def discrete_k_crit(params, tension_kgf, filter_hz, dt, form, k_guess):
+    """Largest equal K_PPF [N/m] with the sampled loop stable (spectral radius < 1)."""
+    from scipy.optimize import brentq
 
     t = context.tension_n(tension_kgf)
     red = context.reduced(params, t)
     a, b, c = context.plant_matrices(red, t)
     n_act = params.n_actuators
     ad, bd = zoh_discretize(a, b[:, :n_act], dt)
-    num, den = ppf_discrete(2 * np.pi * filter_hz, context.XI_F, dt, form)
-    with warnings.catch_warnings():  # the leading zero of b0 z^0 is intended
-        warnings.simplefilter('ignore', BadCoefficients)
-        ac, bc, cc, dc = tf2ss(num, den)
-    eye = np.eye(n_act)
-    a_c = np.kron(eye, ac)
-    b_c = np.kron(eye, bc)
-    c_c = np.kron(eye, cc)
-    d_c = np.kron(eye, dc)
 
     def radius(k):
-        top = np.hstack([ad + k * bd @ d_c @ c, k * bd @ c_c])
-        bottom = np.hstack([b_c @ c, a_c])
-        return float(np.abs(np.linalg.eigvals(np.vstack([top, bottom]))).max()) - 1.0
+        a_cl = sampled_loop(ad, bd, c, k, filter_hz, dt, form, n_act)[0]
+        return float(np.abs(np.linalg.eigvals(a_cl)).max()) - 1.0
 
     if radius(0.0) >= 0:
         raise ValueError('sampled open loop is not stable')

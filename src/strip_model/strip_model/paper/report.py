@@ -38,6 +38,31 @@ def _fig(names) -> str:
     return '\n'.join(f'![{n}]({n})' for n in names) + '\n'
 
 
+def _modes_findings(res) -> str:
+    blocks = [b for b in res['tensions'] if b['table2']]
+    worst = max(b['max_abs_rel_error'] for b in blocks)
+    mis = [(b['tension_kgf'], r) for b in blocks for r in b['table2'] if r['misprint']]
+    text = f'Every frequency of Table 2 is reproduced within {100 * worst:.2f} %'
+    if mis:
+        kgf, r = mis[0]
+        text += (f" except row {r['row']} at {kgf:.0f} kgf ({r['paper_hz']} Hz): no mode of "
+                 f"the strip lies within 3 % of it (nearest seen: {r['ours_hz']:.2f} Hz), and "
+                 'it is almost the value of the same row at 800 kgf, so we read it as a '
+                 'misprint')
+    rows_my1 = [r['row'] for r in blocks[0]['table2'] if r['paper_label'][1] == 1]
+    text += ('. The labels differ: the paper labels rows '
+             + ', '.join(str(v) for v in rows_my1) + ' with one nodal line across the strip '
+             '(my = 1). Such a mode has its nodal line on the actuator row (mid-height), '
+             'which the paper itself says makes it uncontrollable; our modes at those '
+             'frequencies are all seen by the sensors and carry nodal lines along the strip '
+             'or two across it (our label column). Our my = 1 modes exist too, at other '
+             "frequencies: the unfilled circles of the frequency plot. Table 2's labels are "
+             'unreliable, its frequencies are not. Fig. 5 shows our first six eigenmodes, '
+             "the unseen ones included; the paper's Fig. 5 is not in its text, so only the "
+             'labelling convention is compared.')
+    return text
+
+
 def section_modes(res, figs, csvs) -> str:
     lines = ['## 1. Natural frequencies and mode shapes (Table 2, Fig. 5)\n',
              'Undamped modes of our FE model (Bogner-Fox-Schmit plate, 20 x 30 elements, '
@@ -58,16 +83,7 @@ def section_modes(res, figs, csvs) -> str:
                          f"{r['paper_label'][1]}) | {r['ours_hz']:.4f} | ({r['ours_label'][0]},"
                          f"{r['ours_label'][1]}) | {_pct(r['rel_error'])}{note} |")
     lines.append('\n' + _fig(figs))
-    lines.append(
-        '**What matches, what differs.** Every frequency of Table 2 is reproduced within '
-        '1 % except row 9 at 600 kgf (37.0351 Hz): no mode of the strip lies within 3 % of '
-        'it, and its value repeats the 800 kgf row, so we read it as a misprint. The labels '
-        'differ: the paper labels rows 3, 5, 6 as modes with one nodal line across the '
-        'strip (my = 1), which have a nodal line at the actuator row and cannot appear in '
-        'a table of controllable modes; our modes at those frequencies have nodal lines '
-        'along the strip (nx = 2, 3) or two across (my = 2). The paper itself says the my = 1 '
-        'modes cannot be controlled; they are the unfilled circles in the frequency plot. '
-        'Fig. 5 shows our first six eigenmodes, including those unseen modes.\n')
+    lines.append('**What matches, what differs.** ' + _modes_findings(res) + '\n')
     lines.append(f"Data: {', '.join(csvs)}.\n")
     return '\n'.join(lines)
 
@@ -108,7 +124,8 @@ def section_compliance(res, figs, csvs) -> str:
         'over the whole 0-50 Hz band, with q = 16 per input our reduced cross-transfer '
         f"functions drift above about {res['within_1_db_up_to_hz']:.0f} Hz, by up to "
         f"{res['max_deviation_db']:.1f} dB near anti-resonances of the far outputs, "
-        'where the response is 30-60 dB below the peak: a one-point (s = 0) Krylov basis '
+        f'where the response is {below_peak:.0f} dB below the peak: a one-point (s = 0) '
+        'Krylov basis '
         'matches q moments of an off-diagonal transfer function and 2q of a collocated one, '
         'so its accuracy falls with frequency. The collocated y1 stays within a fraction of '
         'a dB. Doubling q removes the drift (table above). The paper gives no numbers for '
@@ -144,6 +161,9 @@ def section_dcgain(res, figs, csvs) -> str:
                      f"{r['paper_calculated']} | {_pct(r['rel_error'])} | {ex} | "
                      f"{_pct((r['experiment_mean'] - r['ours_n_per_m']) / r['ours_n_per_m'])} |")
     cv = res['k_crit_curve']
+    rel_ex = np.concatenate([r['experiment_rel_to_ours'] for r in res['table3']]) * 100
+    lo_ex, hi_ex = rel_ex.min(), rel_ex.max()
+    n_below, n_ex = int(np.sum(rel_ex < 0)), rel_ex.size
     lines += ['', _fig(figs),
               '**What matches, what differs.** g is symmetric, positive definite and '
               'centro-symmetric like eq. (62), every entry within 1 %; det(I - K g) falls '
@@ -151,12 +171,14 @@ def section_dcgain(res, figs, csvs) -> str:
               'of eq. (50), at all three tensions (Fig. 12). Our K_crit is 0.3-0.5 % above '
               "the paper's calculated row: our strip is very slightly stiffer (Table 2 "
               'frequencies 0.01-0.05 % high at the first modes, where most of g lives). The '
-              'experiments scatter by -8 to +5 % around the calculation, as in the paper; they '
-              "lie below it at 1300 kgf for every filter frequency, which the magnets' "
-              'negative stiffness (left out here as in the paper) would explain. The curve '
+              f'experiments scatter by {lo_ex:+.0f} to {hi_ex:+.0f} % around our value, as '
+              f'in the paper; {n_below} of {n_ex} lie below it, more so at higher tension. '
+              "A lower measured limit is what the magnets' negative stiffness (left out "
+              'here, as in the paper) would give. The curve '
               f"rises from {cv['k_crit_n_per_m'][0]:.0f} N/m at {cv['tension_kgf'][0]:.0f} kgf "
               f"to {cv['k_crit_n_per_m'][-1]:.0f} N/m at {cv['tension_kgf'][-1]:.0f} kgf, "
-              'close to linear in the tension (the membrane stiffness dominates bending).\n',
+              'nearly proportional to the tension (the membrane stiffness dominates the '
+              'bending stiffness of a 0.8 mm strip).\n',
               f"Data: {', '.join(csvs)}.\n"]
     return '\n'.join(lines)
 
@@ -189,8 +211,8 @@ def section_root_locus(res, figs, csvs) -> str:
               'roots coming from the PPF loop, turn into a complex pair and cross the '
               'imaginary axis at a low frequency (well under 1 rad/s), just below the DC '
               f"limit: {res['k_cross_n_per_m']:.2f} N/m against {res['k_crit_dc_n_per_m']:.2f} "
-              'N/m, the same 0.3 % above the paper as our K_crit. The filter frequency does '
-              f"not move the crossing to within {100 * res['filter_check_spread_rel']:.3f} % "
+              'N/m, the same 0.3 % above the paper as our K_crit. The filter frequency moves '
+              f"the crossing by at most {100 * res['filter_check_spread_rel']:.3f} % "
               f"({res['filter_check_spread_n_per_m']:.2f} N/m over 1-30 Hz): without the "
               'integrator it does not move it at all (the limit is the DC condition), and '
               'the small integrator shifts it by amounts that grow with w_f. The loop is the '
@@ -263,26 +285,29 @@ def section_vibration(res, figs, csvs) -> str:
                      f"{c['all']['min_ratio']:.3f} | {c['all']['min_relative']:.3f} | "
                      f"{c['actuator_1']['min_relative']:.3f} | "
                      f"{c['uniform']['min_relative']:.3f} |")
+    sampled_gap = max((abs(t['rel_difference_to_sampled']) for t in res['time_checks']),
+                      default=0.0)
     lines += ['', 'Time-simulation check (ZOH strip at dt = '
               f"{res['dt_s'] * 1e3:g} ms, discrete DC-matched PPF of eq. 64 in "
               '`control.ChannelController`, amplitude fitted over the last 2 s):\n',
-              '| w_f / 2 pi | K_PPF/K_crit | simulated | frequency response | difference |',
-              '|---|---|---|---|---|']
+              '| w_f / 2 pi | K_PPF/K_crit | simulated | continuous frequency response | '
+              'difference | sampled-loop response | difference |',
+              '|---|---|---|---|---|---|---|']
     for s in res['time_checks']:
         lines.append(f"| {s['filter_hz']:g} Hz | {s['ratio']:g} | "
                      f"{s['simulated_max_m'] * 1e3:.4f} mm | "
                      f"{s['frequency_response_max_m'] * 1e3:.4f} mm | "
-                     f"{_pct(s['rel_difference'])} |")
+                     f"{_pct(s['rel_difference'])} | {s['sampled_loop_max_m'] * 1e3:.4f} mm | "
+                     f"{s['rel_difference_to_sampled']:+.1e} |")
     lines += ['', _fig(figs),
               '**What matches, what differs.** ' + _vibration_findings(res) + ' The '
-              'paper shows no numbers on its y axis, so only the shapes are compared. The '
-              'entry changes the size of the effect (a load at one edge actuator excites '
-              'the channels unevenly; a uniform pressure behaves like the five in-phase '
-              'forces) but not the ordering of the filter frequencies. The time simulation '
-              'agrees with the frequency response within '
-              f"{100 * res['max_abs_rel_difference']:.1f} %; the difference is the sampled "
-              "loop's extra delay (ZOH plus the filter's one-sample numerator), which grows "
-              'with the gain. Every curve is stable up to K/K_crit = 1, whatever w_f: the '
+              'paper shows no numbers on its y axis, so only the shapes are compared. '
+              + _entry_findings(res) + ' The time simulation agrees with the continuous '
+              f"frequency response within {100 * res['max_abs_rel_difference']:.1f} %, and "
+              'with the frequency response of the sampled loop (ZOH strip, discrete filter) '
+              f'to {sampled_gap:.0e}: the whole difference is the sampling (the hold and the '
+              "filter's one-sample numerator), and it grows with the gain. Every curve is "
+              'stable up to K/K_crit = 1, whatever w_f: the '
               'limit does not depend on the filter frequency, as the paper says.\n',
               f"Data: {', '.join(csvs)}.\n"]
     return '\n'.join(lines)
@@ -331,8 +356,8 @@ def section_discrete(res, figs, csvs) -> str:
               'of 1/s) and uses Q where impulse invariance has sqrt(Q). Implemented as '
               'printed with K_PPF in N/m, the loop goes unstable at about K_crit/1000, '
               'so the experiments of Table 3 (2421-5265, close to the calculation) cannot '
-              'have used the printed formula: the DSP code must have had the scan time in '
-              'it. Our dc_matched form keeps the DC gain exactly 1 and its stability limit '
+              'have used the formula as printed (a factor T would make them agree). Our '
+              'dc_matched form keeps the DC gain exactly 1 and its stability limit '
               'equals the continuous K_crit to 1e-7, because the limit is a DC property. '
               '**Eq. (66)** as printed, -K_int T/(1 + z^-1), has its pole at z = -1: no '
               'integral action (finite DC gain -K_int T/2, so no zero steady-state error) '
@@ -340,6 +365,21 @@ def section_discrete(res, figs, csvs) -> str:
               'z^-1) (backward Euler), which matches -K_int/s at low frequency.\n',
               f"Data: {', '.join(csvs)}.\n"]
     return '\n'.join(lines)
+
+
+def _entry_findings(res) -> str:
+    """Which filter frequency is best for each disturbance entry."""
+    best = {}
+    for e in res['entries']:
+        ranked = sorted(res['curves'], key=lambda c: c[e]['min_relative'])
+        best[e] = ranked[0]['filter_hz']
+    text = ('The entry changes the size of the effect (one edge actuator drives the channels '
+            'unevenly; a uniform pressure acts almost like the five in-phase forces)')
+    if len(set(best.values())) == 1:
+        return text + (f', but for every entry the {next(iter(best.values())):g} Hz filter '
+                       'gives the lowest vibration.')
+    return text + ', and the best filter: ' + ', '.join(
+        f'{e}: {f:g} Hz' for e, f in best.items()) + '.'
 
 
 def _vibration_findings(res) -> str:

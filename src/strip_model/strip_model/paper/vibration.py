@@ -82,6 +82,20 @@ def io_decay(loop: context.ClosedLoop, rel_floor: float = 1e-8) -> float:
     return float(-lam.real[seen].max())
 
 
+def sampled_amplitude(a, b, c, k_ppf, filter_hz, f_d_hz, dt, entry, n_act=5):
+    """Steady-state sensor amplitudes [m] of the sampled loop (ZOH strip, discrete
+    DC-matched PPF, the disturbance held over each step) at f_d: what the time
+    simulation should give exactly."""
+    from ..plant import zoh_discretize
+    from .discrete import sampled_loop
+
+    ad, bd = zoh_discretize(a, b, dt)
+    a_cl, b_cl, c_cl = sampled_loop(ad, bd, c, k_ppf, filter_hz, dt, 'dc_matched', n_act)
+    z = np.exp(2j * np.pi * f_d_hz * dt)
+    x = np.linalg.solve(z * np.eye(a_cl.shape[0]) - a_cl, b_cl @ _entry_force(entry, n_act))
+    return np.abs(c_cl @ x)
+
+
 def simulate(red, tension_n, k_ppf, filter_hz, f_d_hz, entry, dt, duration_s, fit_s,
              k_int_si=0.0):
     """Time simulation: sensor amplitudes [m] fitted over the last fit_s seconds."""
@@ -162,11 +176,16 @@ def run(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
         sim = simulate(red, t, r * kc, f, f_d_hz, check_entry, dt, duration, fit_s, k_int)
         freq = amplitude(a, b, c, r * kc, 2 * np.pi * f, f_d_hz, k_int, n_act)[
             :, ENTRIES.index(check_entry)]
+        sampled = sampled_amplitude(a, b, c, r * kc, f, f_d_hz, dt, check_entry, n_act) \
+            if k_int == 0 else np.full(n_act, np.nan)
         sims.append({'filter_hz': float(f), 'ratio': float(r), 'entry': check_entry,
                      'duration_s': duration, 'slowest_decay_per_s': decay,
                      'simulated_max_m': float(sim.max()),
                      'frequency_response_max_m': float(freq.max()),
                      'rel_difference': float((sim.max() - freq.max()) / freq.max()),
+                     'sampled_loop_max_m': float(sampled.max()),
+                     'rel_difference_to_sampled': float((sim.max() - sampled.max())
+                                                        / sampled.max()),
                      'simulated_m': sim.tolist(), 'frequency_response_m': freq.tolist()})
     return {'tension_kgf': float(tension_kgf), 'f_d_hz': f_d_hz, 'k_int': k_int,
             'k_crit_n_per_m': kc, 'entries': list(ENTRIES), 'dt_s': dt,
