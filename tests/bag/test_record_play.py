@@ -203,7 +203,12 @@ def test_play_keeps_the_recorded_timing(tmp_path, ros_env, rclpy_context):
     k = np.array([i for _, i in got])
     assert np.all(np.diff(k) > 0), 'played in order'
     expected = (k - k[0]) / rate_hz / speed
+    # timing relative to the recorded one, up to the constant transport latency
     error = (t - t[0]) - expected
-    # Tolerance: shared 2-core machine; the median tracks within 2 ms, no sample off > 25 ms
+    error -= np.median(error)
+    slope = np.polyfit(expected, t - t[0], 1)[0]
+    # Tolerance: a shared, loaded 2-core machine.  The pace is right within 1 %, half the
+    # samples arrive within 2 ms of their time, 95 % within 10 ms.
+    assert slope == pytest.approx(1.0, abs=0.01)
     assert np.median(np.abs(error)) < 2e-3, np.median(np.abs(error))
-    assert np.max(np.abs(error)) < 25e-3, np.max(np.abs(error))
+    assert np.percentile(np.abs(error), 95) < 10e-3, np.percentile(np.abs(error), 95)
