@@ -15,6 +15,8 @@ def vib():
 def test_time_simulation_agrees_with_frequency_response(vib):
     (check,) = vib['time_checks']
     assert abs(check['rel_difference']) < 0.03
+    # The simulation is the sampled loop: its own frequency response, to round-off.
+    assert abs(check['rel_difference_to_sampled']) < 1e-6
     np.testing.assert_allclose(check['simulated_m'], check['frequency_response_m'], rtol=0.03)
 
 
