@@ -9,6 +9,7 @@ modes that the mid-height row can see.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -64,6 +65,7 @@ def _sign_changes(line: np.ndarray, floor: float) -> int:
     return int(np.count_nonzero(np.diff(signs)))
 
 
+@functools.lru_cache(maxsize=8)
 def _grid_operator(model: StripFEModel, n_x: int, n_y: int):
     """Operator sampling w on an n_x x n_y grid (roller rows excluded): (ops, shape)."""
     p = model.params
