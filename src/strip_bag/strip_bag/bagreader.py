@@ -36,11 +36,20 @@ from mcap.stream_reader import get_chunk_data_stream
 MAGIC = b'\x89MCAP0\r\n'
 OPCODES = {int(o) for o in Opcode}
 # Records a resynchronising scan may restart on (they are what the data section holds).
+# Bare messages and message indexes are too weakly checkable to restart on: a false match
+# inside garbage would inject junk.  Chunks carry a CRC; the others are checked by content.
 RESYNC_OPCODES = {Opcode.CHUNK, Opcode.SCHEMA, Opcode.CHANNEL, Opcode.ATTACHMENT,
-                  Opcode.METADATA, Opcode.MESSAGE_INDEX, Opcode.DATA_END, Opcode.MESSAGE}
+                  Opcode.METADATA}
+SCHEMA_ENCODINGS = {'ros2msg', 'ros2idl', 'ros1msg', 'jsonschema', 'protobuf', 'flatbuffer',
+                    'omgidl', ''}
+MESSAGE_ENCODINGS = {'cdr', 'ros1', 'json', 'protobuf', 'flatbuffer', 'cbor', 'msgpack'}
 _RESYNC_RE = re.compile(b'[' + b''.join(bytes([o]) for o in sorted(RESYNC_OPCODES)) + b']')
 _HEADER = struct.Struct('<BQ')
 MAX_PROBLEMS = 20
+
+
+SKIPPED = object()
+"""Stands for a message of an unwanted channel inside a chunk (not parsed)."""
 
 
 class BagError(Exception):
@@ -134,7 +143,7 @@ def _read(cls, content: bytes, *extra):
 def _chunk_records(chunk: Chunk, skip_channels=frozenset()):
     """Records inside a chunk; raises on a bad decompression or CRC.
 
-    Messages of channels in `skip_channels` are not parsed (counted as None).
+    Messages of channels in `skip_channels` are not parsed (yielded as SKIPPED).
     """
     stream, length = get_chunk_data_stream(chunk, validate_crc=True)
     while stream.count < length:
@@ -144,7 +153,7 @@ def _chunk_records(chunk: Chunk, skip_channels=frozenset()):
             if skip_channels:
                 content = stream.read(rec_len)
                 if struct.unpack_from('<H', content)[0] in skip_channels:
-                    yield None
+                    yield SKIPPED
                     continue
                 yield _read(Message, content, rec_len)
                 continue
@@ -187,7 +196,27 @@ def _plausible(data, pos: int, n: int):
         record, inner = _parse(opcode, bytes(data[pos + 9:end]))
     except Exception:  # noqa: BLE001 - any parse failure means "not a record here"
         return None
+    if not _believable(record):
+        return None
     return record, inner, end
+
+
+def _printable(text) -> bool:
+    return isinstance(text, str) and 0 < len(text) < 1000 and text.isprintable()
+
+
+def _believable(record) -> bool:
+    """Content checks for a record found by resynchronisation (chunks passed their CRC)."""
+    if isinstance(record, Chunk):
+        return record.uncompressed_crc != 0 or record.compression == ''
+    if isinstance(record, Schema):
+        return _printable(record.name) and record.encoding in SCHEMA_ENCODINGS
+    if isinstance(record, Channel):
+        return (record.topic.startswith('/') and _printable(record.topic)
+                and record.message_encoding in MESSAGE_ENCODINGS)
+    if isinstance(record, (Metadata, Attachment)):
+        return _printable(record.name)
+    return False
 
 
 def scan_file(path, contents: FileContents | None = None, report: ScanReport | None = None,
@@ -287,7 +316,7 @@ def _take(record, inner, contents, report, topics):
         report.compression.add(record.compression or 'none')
         for sub in inner:
             yield from _take(sub, None, contents, report, topics)
-    elif record is None:  # a message of a channel not asked for
+    elif record is SKIPPED:  # a message of a channel not asked for
         report.messages += 1
     elif isinstance(record, Message):
         channel = contents.channels.get(record.channel_id)
