@@ -78,6 +78,8 @@ def test_threshold_slope_and_units():
     assert res['readings']['si']['fit']['max_residual'] < 1e-3
     # Read in N/(mm s) the integrator alone destabilizes the strip: not the paper's unit.
     assert res['readings']['mm']['thresholds_n_per_m'][1:] == [None, None]
+    limit = res['integral_only_limit_si']
+    assert 77.0 * 10 < limit < 10.0 * 1000  # SI K_int = 77 is far inside; 10 N/(mm s) is out
 
 
 def test_closed_loop_errors():

@@ -212,7 +212,8 @@ def _print_text(name: str, s: dict) -> None:
     elif name == 'threshold':
         print(f"slope dK_PPF/dK_int = {s['slope_si']:.6f} (paper {s['paper']['slope']}, "
               f"end points {s['paper']['slope_implied_by_endpoints']:.6f})")
-        print(f"K_int in N/(mm s): stable up to {s['readings']['mm']['stable_kint_max']}")
+        print(f"integral loop alone unstable above K_int = {s['integral_only_limit_si']:.0f} "
+              "N/(m s): the paper's K_int = 10 cannot be in N/(mm s)")
     elif name == 'vibration':
         for c in s['curves']:
             print(f"w_f {c['filter_hz']:g} Hz: best {c['all']['min_relative']:.3f} x open "

@@ -98,6 +98,21 @@ def threshold(a, b, c, omega_f, k_int_si, k_guess):
         return None
 
 
+def integral_only_limit(a, b, c, omega_f, k_hi=1e6):
+    """Largest K_int [N/(m s)] with the loop stable at K_PPF = 0 (integrators alone)."""
+    from scipy.optimize import brentq
+
+    def margin(k_int):
+        return context.max_real_eig(context.closed_loop(a, b, c, 0.0, omega_f, k_int).a)
+
+    lo, hi = 1.0, 10.0
+    while margin(hi) < 0:
+        lo, hi = hi, 10 * hi
+        if hi > k_hi:
+            return None
+    return float(brentq(margin, lo, hi, xtol=1e-3, rtol=1e-8))
+
+
 def run_threshold(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
                   filter_hz: float = 10.0, kint_values=tuple(np.linspace(0.0, 77.0, 8)),
                   other_filters_hz=(5.0, 20.0), progress: bool = False) -> dict:
@@ -129,8 +144,13 @@ def run_threshold(params: StripParameters = StripParameters(), tension_kgf: floa
         lo, hi = (threshold(a, b, c, 2 * np.pi * f, ki, kc_dc) for ki in (kint[0], kint[-1]))
         others.append({'filter_hz': float(f), 'slope': (hi - lo) / (kint[-1] - kint[0]),
                        'threshold_at_first': lo, 'threshold_at_last': hi})
+    integral_limit = integral_only_limit(a, b, c, 2 * np.pi * filter_hz)
+    mm_at_10 = threshold(a, b, c, 2 * np.pi * filter_hz, 10.0 * context.KINT_UNIT_SCALE['mm'],
+                         kc_dc)
     si = readings['si']['fit']
     return {
+        'integral_only_limit_si': integral_limit,
+        'mm_reading_threshold_at_kint_10': mm_at_10,
         'tension_kgf': float(tension_kgf), 'filter_hz': float(filter_hz),
         'k_crit_dc_n_per_m': kc_dc, 'kint': kint.tolist(), 'readings': readings,
         'paper': {'slope': ref['kppf_over_kint_slope'],

@@ -169,7 +169,9 @@ def crossing_gain(a, b, c, omega_f: float, k_int_si: float, k_guess: float,
     for k in np.linspace(0.0, lo, scan):
         if margin(k) >= 0.0:
             if k == 0.0:
-                raise ValueError('closed loop already unstable at K_PPF = 0')
+                raise ValueError('closed loop already unstable at K_PPF = 0: the integral '
+                                 f'loop alone is unstable at K_int = {k_int_si:g} N/(m s); '
+                                 'lower K_int')
             lo, hi = 0.0, k
             break
     else:

@@ -246,9 +246,16 @@ def section_threshold(res, figs, csvs) -> str:
              '| w_f / 2 pi [Hz] | slope [N/m per unit K_int] |', '|---|---|']
     for o in res['other_filters']:
         lines.append(f"| {o['filter_hz']:g} | {o['slope']:.6f} |")
+    lim = res['integral_only_limit_si']
+    others = ', '.join(f"{o['slope']:+.4f} at {o['filter_hz']:g} Hz"
+                       for o in res['other_filters']) or 'not computed'
     mm_text = ('no K_int of the grid above 0 leaves any K_PPF stable' if
                mm['stable_kint_max'] in (None, 0.0) else
                f"stable only up to K_int = {mm['stable_kint_max']:g}")
+    if lim is not None:
+        mm_text += (f'; the integral loop alone (K_PPF = 0) is unstable above K_int = '
+                    f"{lim:.0f} N/(m s) = {lim / 1000:.2f} N/(mm s), so the paper's K_int = 10 "
+                    'would be unstable by itself')
     lines += ['', _fig(figs),
               '**Units of K_int, and what matches.** With y in metres and u in newtons '
               '(K_int in N/(m s)) the threshold falls on a straight line with slope '
@@ -257,11 +264,11 @@ def section_threshold(res, figs, csvs) -> str:
               f"{_pct(res['slope_si'] / p['slope_implied_by_endpoints'] - 1)}"
               " from the -0.5/77 = -0.006494 that the paper's own end points (2491.5 -> 2491.0) "
               'give; the quoted figure looks like a transposition of 0.006494. Reading K_int '
-              f"in N/(mm s) (y in mm, 1000x the loop gain) {mm_text}: the integrator alone "
-              "destabilizes the strip, so that reading cannot be the paper's. We use "
-              'N/(m s) everywhere. The slope changes sign with w_f (positive at 5 Hz, '
-              'steeper at 20 Hz); the paper does not state the w_f of Fig. 11, and 10 Hz '
-              '(that of Fig. 13) reproduces its slope.\n',
+              f"in N/(mm s) (y in mm, 1000x the loop gain) {mm_text}: that reading cannot be "
+              "the paper's. We use "
+              'N/(m s) everywhere. The slope depends on w_f (' + others + '); the paper '
+              'does not state the w_f of Fig. 11, and 10 Hz (that of Fig. 13) reproduces '
+              'its slope.\n',
               f"Data: {', '.join(csvs)}.\n"]
     return '\n'.join(lines)
 
