@@ -83,6 +83,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--f-max-hz', type=float, default=50.0, help='band checked (default 50)')
     p.add_argument('--n-freq', type=int, default=101,
                    help='frequencies checked in the band (default 101)')
+    p.add_argument('--basis-tensions-kgf', type=float, nargs='+', metavar='T',
+                   help='build one basis over these tensions (as the simulator does) and '
+                        'report its distance from a fresh reduction at each --tension')
     p.add_argument('--dt', type=float, default=1e-3, help='step for --export [s]')
     p.add_argument('--export', metavar='FILE.npz',
                    help='write A, B, C (continuous) and Ad, Bd (exact ZOH at --dt)')
@@ -150,7 +153,14 @@ def _reduce(model, args, tension_n):
         raise ValueError(f'--beta must be >= 0, got {args.beta}')
     if not np.isfinite(args.f_max_hz) or args.f_max_hz <= 0:
         raise ValueError(f'--f-max-hz must be > 0, got {args.f_max_hz}')
-    reduced = reduce(model, tension_n, q=args.q, rayleigh_beta=args.beta)
+    if args.basis_tensions_kgf:
+        basis_t = [validate_tension(t * KGF_TO_N) for t in args.basis_tensions_kgf]
+        cache = getattr(args, '_shared', None)
+        if cache is None:
+            cache = args._shared = reduce(model, basis_t, q=args.q, rayleigh_beta=args.beta)
+        reduced = cache
+    else:
+        reduced = reduce(model, tension_n, q=args.q, rayleigh_beta=args.beta)
     n_mom = min(reduced.block_sizes)
     mr, mf = reduced.moments(tension_n, n_mom), full_moments(model, tension_n, n_mom)
     moment_err = [float(np.abs(mr[k] - mf[k]).max() / np.abs(mf[k]).max())
@@ -166,6 +176,12 @@ def _reduce(model, args, tension_n):
            'dc_gain_rel_error': moment_err[0],
            'compliance_max_rel_error': float(rel.max()),
            'compliance_band_hz': [0.0, args.f_max_hz]}
+    if args.basis_tensions_kgf:
+        fresh = reduce(model, tension_n, q=args.q, rayleigh_beta=args.beta)
+        g_fresh = fresh.frequency_response(freqs, tension_n)
+        out['basis_tensions_kgf'] = list(args.basis_tensions_kgf)
+        out['vs_fresh_reduction_max_rel_error'] = float(
+            (np.abs(h_red - g_fresh).max(axis=0) / np.abs(g_fresh).max(axis=0)).max())
     if args.export:
         a, b, c = reduced.state_space(tension_n)
         ad, bd = zoh_discretize(a, b, args.dt)
@@ -194,6 +210,10 @@ def _print_table(command: str, results: list[dict]) -> None:
             print(f"  K_crit = {r['k_crit']:.1f} N/m{extra}")
         elif command == 'reduce':
             print(f"  q per input {r['q_per_input']}, order {r['order']}")
+            if 'basis_tensions_kgf' in r:
+                print(f"  shared basis over {r['basis_tensions_kgf']} kgf: "
+                      f"{r['vs_fresh_reduction_max_rel_error']:.2e} of peak from a fresh "
+                      'reduction at this tension')
             print(f"  max moment error {r['max_moment_rel_error']:.2e}, DC error "
                   f"{r['dc_gain_rel_error']:.2e}, compliance error over "
                   f"{r['compliance_band_hz'][1]:g} Hz {r['compliance_max_rel_error']:.2e} "
