@@ -106,7 +106,8 @@ class ReducedStripModel:
 
     def damping(self, j: int, tension_n: float) -> np.ndarray:
         """Rayleigh damping D_r,j = alpha M_r,j + beta K_r,j(T) (eq. 18)."""
-        return self.rayleigh_alpha * self.masses[j] + self.rayleigh_beta * self.stiffness(j, tension_n)
+        stiffness = self.stiffness(j, tension_n)
+        return self.rayleigh_alpha * self.masses[j] + self.rayleigh_beta * stiffness
 
     def transfer(self, s: complex, tension_n: float, damped: bool = True) -> np.ndarray:
         """G(s) [m/N], shape (n_outputs, n_inputs) (eqs. 19-20)."""
