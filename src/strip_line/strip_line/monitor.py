@@ -1,6 +1,6 @@
 """Live status of a running line: one compact line per second.
 
-    t=  12.0 s  x2.3  T= 800 kgf  K_PPF=2614 N/m  K_crit=3268 (true 3268) N/m  vib= 12.3 um  OK
+    t=  12.0 s  x1.2  T=  800 kgf  K_PPF= 2612 N/m  K_crit=3265 (plant 3268) N/m  vib=  9.7 um  faults: none
 
 Sources: /strip/plant_status (simulated time, tension, K_crit ideal and true, vibration
 RMS, plant faults), /diagnostics (controller channels' ``k_ppf``, the scheduler's
@@ -46,7 +46,7 @@ def format_status(plant: dict | None, k_ppf: list, k_crit_scheduler: float | Non
     if plant:
         ideal, true = _f(plant, 'k_crit_ideal_n_per_m'), _f(plant, 'k_crit_true_n_per_m')
         kc = f'{k_crit_scheduler:.0f}' if k_crit_scheduler is not None else f'{ideal:.0f}'
-        parts.append(f'K_crit={kc} (true {true:.0f}) N/m')
+        parts.append(f'K_crit={kc} (plant {true:.0f}) N/m')
         parts.append(f"vib={_f(plant, 'vibration_rms_m') * 1e6:6.1f} um")
     if len(faults) > 2:
         faults = faults[:2] + [f'+{len(faults) - 2} more']
@@ -73,6 +73,16 @@ class LineMonitor:
                                  qos.latched())
         node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
                                  qos.events())
+        node.create_subscription(DiagnosticStatus, topics.SCHEDULE, self._on_schedule,
+                                 qos.latched())
+        self.schedule = None
+
+    def _on_schedule(self, msg) -> None:
+        self.schedule = {kv.key: kv.value for kv in msg.values}
+        try:
+            self.k_crit_scheduler = float(self.schedule['k_crit'])
+        except (KeyError, ValueError):
+            pass
 
     def _on_plant(self, msg) -> None:
         self.plant = {kv.key: kv.value for kv in msg.values}

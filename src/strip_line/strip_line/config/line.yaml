@@ -26,7 +26,10 @@ parameters:
       channel_timeout_s: 1.0
   strip_ppf_controller:    # docs/controller.md
     filter_frequency_hz: 5.0
-    k_int: 10.0
+    # The paper's K_int = 10 N/(m s) would take ~1000 s to flatten the strip with this
+    # model (time constant 1 / (K_int lambda(g)), lambda(g) = 6e-5..4e-4 m/N at 600 kgf);
+    # 5000 removes 95 % of a crossbow in about 6 s and keeps the loop stable.
+    k_int: 5000.0
   gain_scheduler:          # docs/scheduler.md
     margin: 0.8
     tension_min_n: 3922.66   # 400 kgf: the plant's modelled range

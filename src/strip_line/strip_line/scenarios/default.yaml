@@ -13,6 +13,11 @@ events:
   - {at_s: 24.0, tension_kgf: 1300, log: 'tension step to 1300 kgf'}
   - {at_s: 30.0, set: {plant: {air_knife.enabled: true, air_knife.rms_n: 0.5}},
      log: 'air-knife noise on'}
-  - {at_s: 36.0, set: {controllers: {k_int: 0.0, k_ppf: 0.0}}, log: 'control off'}
-  - {at_s: 42.0, set: {controllers: {k_int: 10.0}}, log: 'control on'}
+  # control off: the scheduler owns k_ppf (it re-sends it every 2 s), so the gain is
+  # taken down through its margin (0.01 is its lowest: 1 % of the limit) and the
+  # flatness integral through k_int
+  - {at_s: 36.0, set: {scheduler: {margin: 0.01}, controllers: {k_int: 0.0}},
+     log: 'control off'}
+  - {at_s: 42.0, set: {scheduler: {margin: 0.8}, controllers: {k_int: 5000.0}},
+     log: 'control on'}
   - {at_s: 48.0, tension_kgf: 600, ramp_s: 4.0, log: 'tension back to 600 kgf'}
