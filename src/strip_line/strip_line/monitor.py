@@ -1,6 +1,7 @@
 """Live status of a running line: one compact line per second.
 
-    t=  12.0 s  x1.2  T=  800 kgf  K_PPF= 2612 N/m  K_crit=3265 (plant 3268) N/m  vib=  9.7 um  faults: none
+    t=  12.0 s  x1.2  T=  800 kgf  K_PPF= 2612 N/m  K_crit=3265 (plant 3268) N/m
+    vib=  9.7 um  faults: none                               (one line on the screen)
 
 Sources: /strip/plant_status (simulated time, tension, K_crit ideal and true, vibration
 RMS, plant faults), /diagnostics (controller channels' ``k_ppf``, the scheduler's

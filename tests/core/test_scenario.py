@@ -1,0 +1,175 @@
+"""Scenario timelines, line configuration, status line and the process manager (no ROS)."""
+
+import signal
+import sys
+import textwrap
+import time
+
+import pytest
+import yaml
+from strip_line.config import (
+    ConfigError,
+    default_scenario_path,
+    load_config,
+    nest,
+    node_specs,
+    params_file_text,
+)
+from strip_line.monitor import format_status
+from strip_line.process import Child, ProcessManager
+from strip_line.scenario import ScenarioError, load_scenario, parse_scenario
+
+KGF = 9.80665
+
+
+def test_tension_steps_and_ramps():
+    sc = parse_scenario({'duration_s': 20, 'initial_tension_kgf': 600, 'events': [
+        {'at_s': 2.0, 'tension_kgf': 800, 'ramp_s': 2.0},
+        {'at_s': 6.0, 'tension_kgf': 1300},
+        {'at_s': 10.0, 'tension_n': 600 * KGF, 'ramp_s': 4.0}]})
+    assert sc.tension_at(0.0) == pytest.approx(600 * KGF)
+    assert sc.tension_at(1.999) == pytest.approx(600 * KGF)
+    assert sc.tension_at(3.0) == pytest.approx(700 * KGF)
+    assert sc.tension_at(5.0) == pytest.approx(800 * KGF)
+    assert sc.tension_at(6.0) == pytest.approx(1300 * KGF)
+    assert sc.tension_at(12.0) == pytest.approx(950 * KGF)
+    assert sc.tension_at(19.0) == pytest.approx(600 * KGF)
+    assert sc.ramping(3.0) and not sc.ramping(7.0)
+
+
+def test_parameter_actions_and_logs_are_due_once():
+    sc = parse_scenario({'duration_s': 10, 'events': [
+        {'at_s': 0.0, 'set': {'plant': {'eccentricity.enabled': True}}},
+        {'at_s': 5.0, 'set': {'controllers': {'k_int': 0}, '/other': {'x': [1, 2.5]}},
+         'log': 'flatness off'}]})
+    assert [a.target for a in sc.actions_between(-1.0, 0.0)] == ['plant']
+    due = sc.actions_between(4.9, 5.0)
+    assert [a.target for a in due] == ['controllers', '/other']
+    assert due[1].parameters == {'x': [1.0, 2.5]}
+    assert sc.actions_between(5.0, 10.0) == []
+    assert sc.logs_between(0.0, 5.0) == [(5.0, 'flatness off')]
+
+
+@pytest.mark.parametrize('data, match', [
+    ({'events': []}, 'duration_s is required'),
+    ({'duration_s': -1}, 'duration_s'),
+    ({'duration_s': 5, 'events': [{'at_s': 6, 'log': 'x'}]}, 'at_s'),
+    ({'duration_s': 5, 'events': [{'at_s': 2, 'log': 'x'}, {'at_s': 1, 'log': 'y'}]},
+     'time order'),
+    ({'duration_s': 5, 'events': [{'at_s': 1, 'tension_kgf': -600}]}, 'tension_kgf'),
+    ({'duration_s': 5, 'events': [{'at_s': 1, 'tension_kgf': float('nan')}]}, 'tension_kgf'),
+    ({'duration_s': 5, 'events': [{'at_s': 1, 'tension_kgf': 800, 'ramp_s': 3},
+                                  {'at_s': 2, 'tension_kgf': 900}]}, 'during the ramp'),
+    ({'duration_s': 5, 'events': [{'at_s': 1, 'set': {'pump': {'x': 1}}}]}, 'set target'),
+    ({'duration_s': 5, 'events': [{'at_s': 1, 'set': {'plant': {'x': None}}}]}, 'plant.x'),
+    ({'duration_s': 5, 'events': [{'at_s': 1, 'speed': 3}]}, 'unknown key'),
+    ({'duration_s': 5, 'events': [{'at_s': 1}]}, 'does nothing'),
+    ({'duration_s': 5, 'events': [{'at_s': 1, 'ramp_s': 2}]}, 'ramp_s needs'),
+])
+def test_bad_scenarios_name_the_event_and_field(data, match):
+    with pytest.raises(ScenarioError, match=match):
+        parse_scenario(data, 'test.yaml')
+
+
+def test_scenario_files(tmp_path):
+    sc = load_scenario(default_scenario_path())
+    assert 30 <= sc.duration_s <= 120
+    kgf = sorted({round(s.end_n / KGF) for s in sc.segments})
+    assert kgf == [600, 800, 1300]
+    targets = {a.target for a in sc.actions}
+    assert {'plant', 'controllers', 'scheduler'} <= targets
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('duration_s: [1, 2\n')
+    with pytest.raises(ScenarioError, match='not valid YAML'):
+        load_scenario(bad)
+    with pytest.raises(ScenarioError, match='cannot read'):
+        load_scenario(tmp_path / 'missing.yaml')
+
+
+def test_config_merges_over_the_default_and_generates_one_params_file(tmp_path):
+    user = tmp_path / 'line.yaml'
+    user.write_text(textwrap.dedent("""
+        line: {controllers: per_channel, channels: [1, 3]}
+        parameters:
+          strip_sim: {eccentricity: {amplitude_n: 2.0}}
+    """))
+    cfg = load_config(user)
+    assert cfg['line']['record'] is True  # from the default
+    specs = node_specs(cfg, 'realtime', '/x/s.yaml')
+    names = [s.name for s in specs]
+    assert names == ['strip_sim', 'strip_ppf_controller_1', 'strip_ppf_controller_3',
+                     'gain_scheduler', 'strip_scenario']
+    doc = yaml.safe_load(params_file_text(specs))
+    plant = doc['/strip_sim']['ros__parameters']
+    assert plant['mode'] == 'realtime' and plant['use_sim_time'] is False
+    assert plant['eccentricity'] == {'enabled': True, 'amplitude_n': 2.0, 'frequency_hz': 5.0}
+    assert plant['lockstep']['channels'] == [1, 3]
+    assert doc['/strip_ppf_controller_3']['ros__parameters']['channel'] == 3
+    assert doc['/gain_scheduler']['ros__parameters']['controller_nodes'] == [
+        '/strip_ppf_controller_1', '/strip_ppf_controller_3']
+    assert '&' not in params_file_text(specs)  # no YAML anchors for the ROS parser
+    assert nest({'a.b': 1, 'a.c': 2, 'd': 3}) == {'a': {'b': 1, 'c': 2}, 'd': 3}
+
+
+@pytest.mark.parametrize('text, match', [
+    ('line: {clock: fast}', 'line.clock'),
+    ('line: {controllers: many}', 'line.controllers'),
+    ('line: {status_period_s: -1}', 'status_period_s'),
+    ('line: {channels: [1, 1]}', 'channels'),
+    ('line: {colour: red}', 'unknown line.colour'),
+    ('parameters: {strip_pump: {}}', 'unknown parameters.strip_pump'),
+    ('lines: {}', 'unknown top-level'),
+    ('line: [1, 2', 'not valid YAML'),
+])
+def test_bad_configs_are_rejected(tmp_path, text, match):
+    path = tmp_path / 'c.yaml'
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=match):
+        load_config(path)
+
+
+def test_status_line():
+    plant = {'sim_time_s': '12.04', 'realtime_factor': '2.1', 'tension_kgf': '800.2',
+             'k_crit_ideal_n_per_m': '3267.5', 'k_crit_true_n_per_m': '2704.2',
+             'vibration_rms_m': '1.23e-05'}
+    line = format_status(plant, [2612.0] * 5, 3265.0, [])
+    assert 't=   12.0 s' in line and 'T=  800 kgf' in line and 'K_PPF= 2612' in line
+    assert 'K_crit=3265 (plant 2704)' in line and 'vib=  12.3 um' in line
+    assert line.endswith('faults: none')
+    line = format_status(None, [], None, ['a', 'b', 'c', 'd'])
+    assert 'waiting for the plant' in line and 'faults: a; b; +2 more' in line
+
+
+def _child(tmp_path, name, code):
+    return Child(name, [sys.executable, '-c', code], tmp_path / f'{name}.log',
+                 ready_line='ready')
+
+
+def test_process_manager_escalates_and_reaps(tmp_path):
+    pm = ProcessManager(stop_timeout_s=0.5)
+    polite = ('import time, sys\nprint("ready", flush=True)\n'
+              'try:\n    time.sleep(60)\nexcept KeyboardInterrupt:\n    sys.exit(0)\n')
+    stubborn = ('import signal, time\nsignal.signal(signal.SIGINT, signal.SIG_IGN)\n'
+                'signal.signal(signal.SIGTERM, signal.SIG_IGN)\nprint("ready", flush=True)\n'
+                'time.sleep(60)\n')
+    pm.start(_child(tmp_path, 'polite', polite), ready_timeout_s=20)
+    pm.start(_child(tmp_path, 'stubborn', stubborn), ready_timeout_s=20)
+    t0 = time.monotonic()
+    codes = pm.stop_all()
+    assert codes == {'polite': 0, 'stubborn': -signal.SIGKILL}
+    assert time.monotonic() - t0 < 10
+    assert all(c.poll() is not None for c in pm.children)
+    assert 'ready' in (tmp_path / 'polite.log').read_text()
+
+
+def test_process_manager_reports_a_child_that_dies(tmp_path):
+    pm = ProcessManager(stop_timeout_s=0.5)
+    pm.start(_child(tmp_path, 'short', 'print("ready", flush=True)\nraise SystemExit(3)'))
+    deadline = time.monotonic() + 20
+    while not pm.exited() and time.monotonic() < deadline:
+        time.sleep(0.02)
+    assert [c.name for c in pm.exited()] == ['short'] and pm.exited()[0].poll() == 3
+    pm.stop_all()
+    with pytest.raises(RuntimeError, match='exited with code 3 while starting'):
+        ProcessManager().start(_child(tmp_path, 'dies', 'raise SystemExit(3)'),
+                               ready_timeout_s=20)
