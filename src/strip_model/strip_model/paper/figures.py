@@ -29,8 +29,8 @@ def mode_shapes(res: dict, out: Path) -> str:
     n = len(sh['w'])
     cols = 3
     rows = int(np.ceil(n / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(9, 5.2 * rows), squeeze=False)
-    fig.subplots_adjust(hspace=0.45, wspace=0.35)
+    fig, axes = plt.subplots(rows, cols, figsize=(9, 4.7 * rows), squeeze=False)
+    fig.subplots_adjust(hspace=0.35, wspace=0.35)
     x, y = np.array(sh['x_m']), np.array(sh['y_m'])
     for i, ax in enumerate(axes.flat):
         if i >= n:

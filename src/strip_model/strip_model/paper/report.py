@@ -292,8 +292,9 @@ def section_vibration(res, figs, csvs) -> str:
                      f"{c['all']['min_ratio']:.3f} | {c['all']['min_relative']:.3f} | "
                      f"{c['actuator_1']['min_relative']:.3f} | "
                      f"{c['uniform']['min_relative']:.3f} |")
-    sampled_gap = max((abs(t['rel_difference_to_sampled']) for t in res['time_checks']),
-                      default=0.0)
+    gaps = [abs(t['rel_difference_to_sampled']) for t in res['time_checks']
+            if t['rel_difference_to_sampled'] is not None]
+    sampled_gap = max(gaps, default=float('nan'))
     lines += ['', 'Time-simulation check (ZOH strip at dt = '
               f"{res['dt_s'] * 1e3:g} ms, discrete DC-matched PPF of eq. 64 in "
               '`control.ChannelController`, amplitude fitted over the last 2 s):\n',
@@ -304,8 +305,10 @@ def section_vibration(res, figs, csvs) -> str:
         lines.append(f"| {s['filter_hz']:g} Hz | {s['ratio']:g} | "
                      f"{s['simulated_max_m'] * 1e3:.4f} mm | "
                      f"{s['frequency_response_max_m'] * 1e3:.4f} mm | "
-                     f"{_pct(s['rel_difference'])} | {s['sampled_loop_max_m'] * 1e3:.4f} mm | "
-                     f"{s['rel_difference_to_sampled']:+.1e} |")
+                     f"{_pct(s['rel_difference'])} | " + (
+                         'n/a | n/a |' if s['sampled_loop_max_m'] is None else
+                         f"{s['sampled_loop_max_m'] * 1e3:.4f} mm | "
+                         f"{s['rel_difference_to_sampled']:+.1e} |"))
     lines += ['', _fig(figs),
               '**What matches, what differs.** ' + _vibration_findings(res) + ' The '
               'paper shows no numbers on its y axis, so only the shapes are compared. '

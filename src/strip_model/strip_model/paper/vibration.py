@@ -176,16 +176,17 @@ def run(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
         sim = simulate(red, t, r * kc, f, f_d_hz, check_entry, dt, duration, fit_s, k_int)
         freq = amplitude(a, b, c, r * kc, 2 * np.pi * f, f_d_hz, k_int, n_act)[
             :, ENTRIES.index(check_entry)]
-        sampled = sampled_amplitude(a, b, c, r * kc, f, f_d_hz, dt, check_entry, n_act) \
-            if k_int == 0 else np.full(n_act, np.nan)
+        # The sampled-loop model here has no integrator: only for K_int = 0.
+        sampled = (sampled_amplitude(a, b, c, r * kc, f, f_d_hz, dt, check_entry, n_act)
+                   if k_int == 0 else None)
         sims.append({'filter_hz': float(f), 'ratio': float(r), 'entry': check_entry,
                      'duration_s': duration, 'slowest_decay_per_s': decay,
                      'simulated_max_m': float(sim.max()),
                      'frequency_response_max_m': float(freq.max()),
                      'rel_difference': float((sim.max() - freq.max()) / freq.max()),
-                     'sampled_loop_max_m': float(sampled.max()),
-                     'rel_difference_to_sampled': float((sim.max() - sampled.max())
-                                                        / sampled.max()),
+                     'sampled_loop_max_m': None if sampled is None else float(sampled.max()),
+                     'rel_difference_to_sampled': (None if sampled is None else float(
+                         (sim.max() - sampled.max()) / sampled.max())),
                      'simulated_m': sim.tolist(), 'frequency_response_m': freq.tolist()})
     return {'tension_kgf': float(tension_kgf), 'f_d_hz': f_d_hz, 'k_int': k_int,
             'k_crit_n_per_m': kc, 'entries': list(ENTRIES), 'dt_s': dt,
