@@ -65,6 +65,11 @@ def test_root_locus_starts_at_open_loop_poles(locus):
     z = first[:, 0] + 1j * first[:, 1]
     assert np.min(np.abs(z - pole)) < 1e-6 * wf
     assert np.all(z.real < 0)
+    # Integrator roots start at -K_int lambda_i(g) (the slow loop through G(0) = g).
+    t = context.tension_n(600.0)
+    g = context.reduced(PARAMS, t).dc_gain(t)
+    slow = np.sort(z[np.abs(z) < 0.05].real)
+    np.testing.assert_allclose(slow, np.sort(-10.0 * np.linalg.eigvalsh(g)), rtol=1e-4)
 
 
 def test_threshold_slope_and_units():

@@ -146,7 +146,8 @@ def root_locus(res: dict, out: Path) -> str:
     """Fig. 13: (a) around the PPF poles, (b) around the integrator poles."""
     plt = _plt()
     import matplotlib.colors as mcolors
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.8))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11.5, 4.8))
+    fig.subplots_adjust(wspace=0.28)
     ks = np.array(res['locus_k'])
     norm = mcolors.Normalize(0, ks.max())
     pts = np.array([z for pts in res['locus'] for z in pts])
@@ -167,10 +168,15 @@ def root_locus(res: dict, out: Path) -> str:
     span = max(1.6 * root[1], 0.05)
     near = pts[(np.abs(pts[:, 1]) < span) & (pts[:, 0] > -1.0)]
     left = near[:, 0].min() if near.size else -0.05
-    a2.set_xlim(1.1 * left, -0.08 * left)
+    start = np.array(res['locus'][0])
+    start = start[np.abs(start[:, 0] + 1j * start[:, 1]) < span]
+    a2.plot(start[:, 0], start[:, 1], 'kx', ms=8, label='integrator poles at K_PPF = 0')
+    # symlog: the integrator poles (~1e-3) and the meeting point (~0.3) both visible.
+    a2.set_xscale('symlog', linthresh=1e-3, linscale=0.5)
+    a2.set_xlim(1.5 * left, 1e-3)
     a2.set_ylim(-span, span)
     a2.set_title(f"(b) around the integrator poles, K_int = {res['k_int']:g} "
-                 f"({res['kint_units']})", fontsize=9)
+                 f"({res['kint_units']}); symlog Re axis", fontsize=9)
     for ax in (a1, a2):
         ax.axvline(0, color='k', lw=0.8)
         ax.set_xlabel('Re s [1/s]')
