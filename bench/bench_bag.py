@@ -94,6 +94,9 @@ def run_recording(tmp, rate_hz, duration_s, env):
             rec.wait()
     info = bag_info(Path(tmp) / name)
     streams = ('/strip/gaps', '/strip/force_command', '/strip/displacement_true')
+    holes = loss_pattern(Path(tmp) / name, streams, rate_hz, published)
+    dropped = [int(x.split('dropped')[1]) for x in rec.stderr.read().splitlines()
+               if 'dropped' in x][-1:]
     sent = sum(published[t] for t in streams)
     got = sum(info.topics[t].count for t in streams if t in info.topics)
     size = info.size_bytes
@@ -101,7 +104,24 @@ def run_recording(tmp, rate_hz, duration_s, env):
             'recorded': got, 'lost': sent - got,
             'recorder_cpu_pct_of_one_core': 100 * (cpu1 - cpu0) / duration_s,
             'recorder_cpu_pct_wall_window': 100 * (cpu1 - cpu0) / (t1 - t0),
-            'file_bytes_per_s': size / duration_s, 'file_bytes': size}
+            'file_bytes_per_s': size / duration_s, 'file_bytes': size,
+            'lost_in_first_0.5s': holes['early'], 'lost_later': holes['late'],
+            'dropped_by_recorder_queue': dropped[0] if dropped else None}
+
+
+def loss_pattern(bag_path, streams, rate_hz, published):
+    """Missing sample indices (frame_id) per stream: in the first 0.5 s, or later."""
+    from strip_bag.bagreader import iter_bag, open_bag
+    from strip_bag.series import decode_joint_state
+    seen = {t: set() for t in streams}
+    for m in iter_bag(open_bag(bag_path), topics=set(streams)):
+        seen[m.topic].add(int(decode_joint_state(m.data)[1]))
+    early = late = 0
+    for t in streams:
+        missing = set(range(published[t])) - seen[t]
+        early += sum(1 for k in missing if k < 0.5 * rate_hz)
+        late += sum(1 for k in missing if k >= 0.5 * rate_hz)
+    return {'early': early, 'late': late}
 
 
 def bench_analyze(runs):

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 from graph_session import run_session
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
@@ -50,6 +51,15 @@ def test_graph_session_recorded_completely(tmp_path, ros_env):
     with open(bag / 'graph_0.mcap', 'rb') as handle:
         reader = make_reader(handle, decoder_factories=[DecoderFactory()])
         decoded = Counter(ch.topic for _, ch, _, _ in reader.iter_decoded_messages())
+        attachments = {a.name: a.data for a in reader.iter_attachments()}
+    # the parameters in force: every node's at start (attachment), at the end (file)
+    start = yaml.safe_load(attachments['parameters/strip_ppf_controller.yaml'])
+    assert start['/strip_ppf_controller']['ros__parameters']['k_ppf'] == 0.0
+    assert 'sample_period_s' in yaml.safe_load(
+        attachments['parameters/strip_sim.yaml'])['/strip_sim']['ros__parameters']
+    final = yaml.safe_load((bag / 'parameters.yaml').read_text())
+    assert final['/strip_ppf_controller']['ros__parameters']['k_ppf'] == 2600.0
+    assert final['/strip_ppf_controller']['ros__parameters']['k_int'] == 10.0
     assert decoded['/strip/gaps'] == len(stamps['/strip/gaps'])
     assert decoded['/strip/force_command'] == len(stamps['/strip/force_command'])
 

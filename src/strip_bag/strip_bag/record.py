@@ -15,9 +15,13 @@ from importlib import import_module
 from pathlib import Path
 
 import rclpy
+import yaml
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import ParameterEvent
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+from rclpy.parameter import parameter_value_to_python
+from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from strip_bag import msgdefs
@@ -96,6 +100,12 @@ class Recorder(Node):
         self.skipped: dict[tuple, str] = {}
         self._raw_subscriptions = []
         self._reported_error = False
+        self.parameters: dict[str, dict] = {}  # node -> {name: value}, kept up to date
+        self._param_clients = {}
+        self._param_busy = set()
+        self._param_tries = {}
+        self.create_subscription(ParameterEvent, '/parameter_events', self._on_parameter_event,
+                                 QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_timer(discovery_period_s, self.discover)
         self.create_timer(1.0, self.publish_diagnostics)
@@ -105,7 +115,9 @@ class Recorder(Node):
         self.discover()
 
     def discover(self):
-        """Subscribes to every new (wanted) topic of a known message type."""
+        """Subscribes to every new (wanted) topic of a known message type; asks every new
+        node for its parameters."""
+        self._discover_nodes()
         for name, types in self.get_topic_names_and_types():
             if self.wanted is not None and name not in self.wanted:
                 continue
@@ -140,6 +152,62 @@ class Recorder(Node):
             cls, name, lambda data, tid=topic_id: put(tid, data, time.time_ns()),
             subscription_qos(offered_qos), raw=True))
         self.get_logger().info(f'recording {name} [{type_name}]')
+
+    # -- parameters in force ------------------------------------------------------------
+    def _discover_nodes(self):
+        me = self.get_fully_qualified_name()
+        for name, namespace in self.get_node_names_and_namespaces():
+            fqn = (namespace.rstrip('/') + '/' + name) if namespace != '/' else '/' + name
+            if (fqn == me or fqn in self.parameters or fqn in self._param_busy
+                    or self._param_tries.get(fqn, 0) > 40):
+                continue
+            client = self._param_clients.get(fqn)
+            if client is None:
+                client = self._param_clients[fqn] = AsyncParameterClient(self, fqn)
+            if not client.services_are_ready():
+                self._param_tries[fqn] = self._param_tries.get(fqn, 0) + 1
+                continue
+            self._param_busy.add(fqn)
+            client.list_parameters().add_done_callback(
+                lambda future, fqn=fqn: self._on_list(fqn, future))
+
+    def _on_list(self, fqn, future):
+        result = future.result()
+        if result is None:
+            self._param_busy.discard(fqn)
+            return
+        names = list(result.result.names)
+        self._param_clients[fqn].get_parameters(names).add_done_callback(
+            lambda f, fqn=fqn, names=names: self._on_get(fqn, names, f))
+
+    def _on_get(self, fqn, names, future):
+        self._param_busy.discard(fqn)
+        result = future.result()
+        if result is None:
+            return
+        values = {n: parameter_value_to_python(v) for n, v in zip(names, result.values)}
+        self.parameters[fqn] = values
+        text = yaml.safe_dump({fqn: {'ros__parameters': values}}, sort_keys=True)
+        try:
+            self.writer.call(self.writer.bag.add_attachment,
+                             f'parameters/{fqn.strip("/")}.yaml', text.encode())
+        except OSError as exc:
+            self.get_logger().error(f'cannot store the parameters of {fqn}: {exc}')
+            return
+        self.get_logger().info(f'stored {len(values)} parameters of {fqn}')
+
+    def _on_parameter_event(self, event):
+        if event.node not in self.parameters:
+            return  # the snapshot, when it comes, already holds the new value
+        for p in list(event.new_parameters) + list(event.changed_parameters):
+            self.parameters[event.node][p.name] = parameter_value_to_python(p.value)
+        for p in event.deleted_parameters:
+            self.parameters[event.node].pop(p.name, None)
+
+    def parameters_yaml(self) -> str:
+        """The parameters in force now, as a ROS parameter file of every node seen."""
+        return yaml.safe_dump({n: {'ros__parameters': v} for n, v in self.parameters.items()},
+                              sort_keys=True)
 
     def publish_diagnostics(self):
         w = self.writer
@@ -184,6 +252,7 @@ def run(writer: QueuedBagWriter, topics, discovery_period_s) -> int:
     finally:
         try:
             if node is not None:
+                _store_final_parameters(node, writer)
                 node.destroy_node()
             rclpy.try_shutdown()
         finally:
@@ -195,6 +264,18 @@ def run(writer: QueuedBagWriter, topics, discovery_period_s) -> int:
         print(f'strip-bag: error: {writer.error}', file=sys.stderr)
         return 1
     return 0
+
+
+def _store_final_parameters(node, writer):
+    """parameters.yaml (bag folder and attachment): every node's parameters at the end."""
+    if not node.parameters or writer.error:
+        return
+    text = node.parameters_yaml()
+    try:
+        (writer.bag.bag_dir / 'parameters.yaml').write_text(text)
+        writer.call(writer.bag.add_attachment, 'parameters.yaml', text.encode())
+    except OSError as exc:
+        node.get_logger().error(f'cannot write parameters.yaml: {exc}')
 
 
 def bag_folder(output, name) -> Path:
