@@ -504,7 +504,7 @@ class StripSimNode(Node):
             self._after_step_bookkeeping()
             sample = self.sim.step()
             self._publish_sample(sample)
-            if self.sim.step_index % 20 == 0:  # parameters, tension, services without waiting
+            if not live:  # nobody to wait for: still serve parameters, tension, services
                 executor.spin_once(timeout_sec=0)
             now = time.monotonic()
             if now >= next_status:
