@@ -56,6 +56,13 @@ def test_root_locus_crossing_matches_paper(locus):
     assert locus['filter_check_spread_rel'] < 1e-3
     re, im = locus['crossing_root']
     assert abs(re) < 1e-5 and 0 < im < 2.0
+    # Flipped signs: negative feedback through the filter destabilizes the first mode
+    # early; positive integral feedback grows at +K_int lambda_max(g).
+    signs = locus['sign_check']
+    assert 0 < signs['negative_ppf']['k_cross_n_per_m'] < 0.2 * locus['k_crit_dc_n_per_m']
+    assert signs['negative_ppf']['crossing_hz'] == pytest.approx(7.3, abs=1.0)
+    assert signs['positive_integral_growth_per_s'] == pytest.approx(
+        10.0 / locus['k_crit_dc_n_per_m'], rel=1e-3)
 
 
 def test_root_locus_starts_at_open_loop_poles(locus):

@@ -36,6 +36,34 @@ def crossing(a, b, c, omega_f, k_int_si, k_guess):
     return k, complex(root.real, abs(root.imag))
 
 
+def sign_check(a, b, c, omega_f, k_int_si, k_crit_dc):
+    """What the paper's sign conventions decide: negative position feedback through the
+    PPF filter (u = -K_PPF p), and positive integral feedback (u_int' = +K_int y)."""
+    from scipy.optimize import brentq
+
+    def margin(k):
+        return context.max_real_eig(context.closed_loop(a, b, c, k, omega_f, k_int_si,
+                                                        ppf_sign=-1.0).a)
+
+    lo, hi = 0.0, 1e-3 * k_crit_dc
+    while margin(hi) < 0:
+        lo, hi = hi, 2 * hi
+        if hi > 1e3 * k_crit_dc:
+            hi = None
+            break
+    neg = None
+    if hi is not None:
+        k_neg = float(brentq(margin, lo, hi, xtol=1e-6 * k_crit_dc))
+        ev = np.linalg.eigvals(context.closed_loop(a, b, c, 1.001 * k_neg, omega_f, k_int_si,
+                                                   ppf_sign=-1.0).a)
+        root = ev[np.argmax(ev.real)]
+        neg = {'k_cross_n_per_m': k_neg, 'crossing_hz': float(abs(root.imag) / (2 * np.pi))}
+    growth = context.max_real_eig(context.closed_loop(a, b, c, 0.0, omega_f, k_int_si,
+                                                      integral_sign=1.0).a)
+    return {'negative_ppf': neg, 'positive_integral_growth_per_s': growth,
+            'k_int_si': k_int_si}
+
+
 def run_root_locus(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
                    filter_hz: float = 10.0, k_int: float = 10.0, k_max: float = 2550.0,
                    n_k: int = 80, check_filters_hz=(1.0, 5.0, 10.0, 20.0, 30.0),
@@ -74,6 +102,7 @@ def run_root_locus(params: StripParameters = StripParameters(), tension_kgf: flo
                        'crossing_root': [rf.real, rf.imag],
                        'rel_to_dc_k_crit': (kf - kc_dc) / kc_dc})
     kcs = [ch['k_cross_n_per_m'] for ch in checks]
+    signs = sign_check(a, b, c, wf, max(k_int_si, 10.0), kc_dc)
     paper_k = context.paper()['section_3_4_integral']['kppf_threshold_at_kint_0']
     return {
         'tension_kgf': float(tension_kgf), 'filter_hz': float(filter_hz), 'k_int': k_int,
@@ -82,7 +111,7 @@ def run_root_locus(params: StripParameters = StripParameters(), tension_kgf: flo
         'crossing_root': [root.real, root.imag], 'paper_k_cross_n_per_m': paper_k,
         'rel_error_vs_paper': (k_cross - paper_k) / paper_k,
         'ppf_pole': [pole_ppf.real, pole_ppf.imag],
-        'filter_check': checks,
+        'filter_check': checks, 'sign_check': signs,
         'filter_check_spread_n_per_m': float(max(kcs) - min(kcs)),
         'filter_check_spread_rel': float((max(kcs) - min(kcs)) / kc_dc),
         'locus_k': ks.tolist(),

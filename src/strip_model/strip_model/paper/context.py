@@ -116,9 +116,11 @@ def plant_matrices(red, tension_n_: float):
 
 
 def closed_loop(a, b, c, k_ppf: float, omega_f: float, k_int_si: float = 0.0,
-                xi_f: float = XI_F, n_act: int = 5, b_dist=None) -> ClosedLoop:
+                xi_f: float = XI_F, n_act: int = 5, b_dist=None, ppf_sign: float = 1.0,
+                integral_sign: float = -1.0) -> ClosedLoop:
     """Assemble eq. (59): equal K_PPF [N/m], w_f [rad/s], K_int [N/(m s)] on 5 channels.
 
+    u = ppf_sign K_PPF p + u_int, u_int' = integral_sign K_int y (the paper: +1, -1).
     ``b`` must have the actuators as its first n_act columns.  With K_int = 0 the
     integrator states are left out (they would only add five eigenvalues at 0).
     """
@@ -130,14 +132,14 @@ def closed_loop(a, b, c, k_ppf: float, omega_f: float, k_int_si: float = 0.0,
     ip, iv, ii = n, n + n_act, n + 2 * n_act
     eye = np.eye(n_act)
     acl[:n, :n] = a
-    acl[:n, ip:iv] = bu * k_ppf
+    acl[:n, ip:iv] = bu * (ppf_sign * k_ppf)
     acl[ip:iv, iv:ii] = eye
     acl[iv:ii, :n] = omega_f ** 2 * c
     acl[iv:ii, ip:iv] = -omega_f ** 2 * eye
     acl[iv:ii, iv:ii] = -2 * xi_f * omega_f * eye
     if with_int:
         acl[:n, ii:] = bu
-        acl[ii:, :n] = -k_int_si * c
+        acl[ii:, :n] = integral_sign * k_int_si * c
     bd = np.zeros((size, 0 if b_dist is None else b_dist.shape[1]))
     if b_dist is not None:
         bd[:n] = b_dist
@@ -152,7 +154,8 @@ def max_real_eig(acl: np.ndarray) -> float:
 
 
 def crossing_gain(a, b, c, omega_f: float, k_int_si: float, k_guess: float,
-                  xi_f: float = XI_F, xtol: float = 1e-6, scan: int = 4) -> float:
+                  xi_f: float = XI_F, xtol: float = 1e-6, scan: int = 4,
+                  ppf_sign: float = 1.0) -> float:
     """K_PPF [N/m] where the first closed-loop root crosses into the right half plane.
 
     Checks stability at ``scan`` gains up to 0.98 k_guess, brackets the crossing in
@@ -163,7 +166,8 @@ def crossing_gain(a, b, c, omega_f: float, k_int_si: float, k_guess: float,
     from scipy.optimize import brentq
 
     def margin(k):
-        return max_real_eig(closed_loop(a, b, c, k, omega_f, k_int_si, xi_f).a)
+        return max_real_eig(closed_loop(a, b, c, k, omega_f, k_int_si, xi_f,
+                                        ppf_sign=ppf_sign).a)
 
     lo, hi = 0.98 * k_guess, 1.02 * k_guess
     for k in np.linspace(0.0, lo, scan):

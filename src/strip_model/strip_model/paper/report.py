@@ -204,6 +204,17 @@ def section_root_locus(res, figs, csvs) -> str:
     for c in res['filter_check']:
         lines.append(f"| {c['filter_hz']:g} | {c['k_cross_n_per_m']:.3f} | "
                      f"{_pct(c['rel_to_dc_k_crit'])} | {c['crossing_root'][1]:.4f} |")
+    sc = res['sign_check']
+    neg = sc['negative_ppf']
+    lines += ['', 'Sign conventions (the paper states u = +K_PPF p and '
+              "u_int' = -K_int y; flipped, with the same w_f):\n",
+              '| convention | result |', '|---|---|',
+              '| u = -K_PPF p (negative feedback through the filter) | ' +
+              (f"unstable from K_PPF = {neg['k_cross_n_per_m']:.1f} N/m, a complex pair at "
+               f"{neg['crossing_hz']:.2f} Hz |" if neg else 'no crossing found |'),
+              f"| u_int' = +K_int y (K_int = {sc['k_int_si']:g}) | unstable at any K_PPF: "
+              f"a real root at +{sc['positive_integral_growth_per_s']:.4f} 1/s even at "
+              'K_PPF = 0 |']
     lines += ['', _fig(figs),
               '**What matches, what differs.** As in Fig. 13(a) the roots leaving the PPF '
               'poles travel left and down toward the real axis; as in Fig. 13(b) the '
