@@ -4,6 +4,7 @@ the paper's numbers, with what matches, what differs, and the choices made."""
 from __future__ import annotations
 
 import json
+import os
 import platform
 import time
 from dataclasses import dataclass
@@ -497,7 +498,9 @@ def run_all(params: StripParameters, out: Path, progress: bool = False, options=
         if log:
             log(f'{name}: {timings[name]:.1f} s')
     seconds = time.monotonic() - start
-    machine = f'{platform.node()} ({platform.machine()}, {platform.python_version()})'
+    load = os.getloadavg()[0] if hasattr(os, 'getloadavg') else float('nan')
+    machine = (f'{platform.node()} ({platform.machine()}, {os.cpu_count()} CPUs, load '
+               f'average {load:.1f} at the end, Python {platform.python_version()})')
     p = params
     text = HEADER.format(
         seconds=seconds, machine=machine,
