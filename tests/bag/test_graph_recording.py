@@ -1,13 +1,13 @@
-"""A short run of the real graph (strip_sim + strip_ppf_controller) recorded by
-`strip-bag record`, read back with rosbags and mcap_ros2, then analysed."""
+"""A short run of the real graph by `strip-line run` (plant, controllers, scenario; the
+recorder started by the launcher), read back with rosbags and mcap_ros2, then analysed."""
 
+import subprocess
 from collections import Counter, defaultdict
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
-from graph_session import run_session
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 from rosbags.highlevel import AnyReader
@@ -15,14 +15,32 @@ from strip_bag.analyze import analyze
 
 pytestmark = [pytest.mark.ros, pytest.mark.graph, pytest.mark.slow]
 BIN = Path(__file__).resolve().parents[2] / '.venv' / 'bin'
+# The scheduler is left out: this test is about the recording of a session; the
+# controller gains are set by the scenario itself.
+CONFIG = 'line:\n  scheduler: false\n'
+SCENARIO = """name: bag_test
+duration_s: 7.5
+initial_tension_kgf: 600
+events:
+  - {at_s: 0.0, set: {controllers: {k_ppf: 0.0, k_int: 0.0}}, log: 'control off'}
+  - {at_s: 3.0, set: {controllers: {k_ppf: 2000.0, k_int: 5000.0}}, log: 'control on'}
+  - {at_s: 5.5, tension_kgf: 800, log: 'tension step to 800 kgf'}
+"""
 
 
-@pytest.mark.skipif(not (BIN / 'strip_sim').exists() or
-                    not (BIN / 'strip_ppf_controller').exists(),
-                    reason='strip_sim / strip_ppf_controller not installed')
-def test_graph_session_recorded_completely(tmp_path, ros_env):
-    bag, log = run_session(tmp_path, 'graph', env=ros_env, phase_s=2.5)
-    assert log['recorder_rc'] == 0, log['recorder_stderr']
+@pytest.mark.skipif(not (BIN / 'strip-line').exists(), reason='strip-line not installed')
+def test_strip_line_session_recorded_completely(tmp_path, ros_env):
+    (tmp_path / 'line.yaml').write_text(CONFIG)
+    (tmp_path / 'scenario.yaml').write_text(SCENARIO)
+    run = subprocess.run([str(BIN / 'strip-line'), 'run', '--config', 'line.yaml',
+                          '--scenario', 'scenario.yaml', '--bag-dir', 'bags', '--quiet'],
+                         cwd=tmp_path, env=ros_env, capture_output=True, text=True,
+                         timeout=240)
+    assert run.returncode == 0, run.stdout + run.stderr
+    bags = list((tmp_path / 'bags').iterdir())
+    assert len(bags) == 1
+    bag = bags[0]
+    assert (bag / 'metadata.yaml').is_file()
     stamps = defaultdict(list)
     with AnyReader([bag]) as reader:
         types = {c.topic: c.msgtype for c in reader.connections}
@@ -36,9 +54,9 @@ def test_graph_session_recorded_completely(tmp_path, ros_env):
     assert types['/clock'] == 'rosgraph_msgs/msg/Clock'
     gaps = np.unique(stamps['/strip/gaps'])
     assert len(gaps) > 1000
-    # lockstep: one gap sample per millisecond of simulated time, none missing
-    steps = np.diff(gaps)
-    assert np.all(steps == 1_000_000), f'holes in the gap stream: {np.unique(steps)}'
+    assert np.all(np.diff(gaps) % 1_000_000 == 0)  # 1 ms samples
+    # (the plant's simulated time may jump between two published samples; a sample it
+    # published is in all three streams below, which a recorder loss would break)
     # the plant publishes truth for every sample and the controller answers every one; the
     # very first samples may go out before every subscription has matched (lockstep
     # re-sends an unanswered gap sample, not its truth)
@@ -48,9 +66,15 @@ def test_graph_session_recorded_completely(tmp_path, ros_env):
     answered = set(np.unique(stamps['/strip/force_command']))
     assert len(set(gaps) - answered) <= 1  # the newest sample may be unanswered at the stop
 
-    with open(bag / 'graph_0.mcap', 'rb') as handle:
+    with open(bag / f'{bag.name}_0.mcap', 'rb') as handle:
         reader = make_reader(handle, decoder_factories=[DecoderFactory()])
-        decoded = Counter(ch.topic for _, ch, _, _ in reader.iter_decoded_messages())
+        decoded = Counter()
+        recorder = []
+        for _, ch, _, msg in reader.iter_decoded_messages():
+            decoded[ch.topic] += 1
+            if ch.topic == '/diagnostics':
+                recorder += [{kv.key: kv.value for kv in st.values} for st in msg.status
+                             if st.name == 'strip_bag: recorder']
         attachments = {a.name: a.data for a in reader.iter_attachments()}
     # the parameters in force: every node's at start (attachment), at the end (file)
     start = yaml.safe_load(attachments['parameters/strip_ppf_controller.yaml'])
@@ -58,12 +82,16 @@ def test_graph_session_recorded_completely(tmp_path, ros_env):
     assert 'sample_period_s' in yaml.safe_load(
         attachments['parameters/strip_sim.yaml'])['/strip_sim']['ros__parameters']
     final = yaml.safe_load((bag / 'parameters.yaml').read_text())
-    assert final['/strip_ppf_controller']['ros__parameters']['k_ppf'] == 2600.0
-    assert final['/strip_ppf_controller']['ros__parameters']['k_int'] == 10.0
+    assert final['/strip_ppf_controller']['ros__parameters']['k_ppf'] == 2000.0
+    assert final['/strip_ppf_controller']['ros__parameters']['k_int'] == 5000.0
+    assert attachments['scenario.yaml'].decode() == SCENARIO
     assert decoded['/strip/gaps'] == len(stamps['/strip/gaps'])
     assert decoded['/strip/force_command'] == len(stamps['/strip/force_command'])
+    assert recorder and all(r['dropped'] == '0' for r in recorder)
 
     text = analyze(bag, tmp_path / 'analysis', progress=False)
     lines = [x for x in text.splitlines() if x.startswith('| ') and 'phase' not in x]
-    assert len(lines) >= 2, text
-    assert 'open loop' in lines[0] and 'PPF' in lines[1]
+    assert len(lines) == 3, text
+    assert 'control off (open loop, T=600 kgf)' in lines[0]
+    assert 'control on (PPF K=2000 N/m, T=600 kgf)' in lines[1]
+    assert 'T=800 kgf' in lines[2] and '%' in lines[2]

@@ -87,7 +87,9 @@ class Analysis:
     phases: list
     damage: str = ''
     scenario_phases: bool = False
+    scenario_events: list = field(default_factory=list)  # [(t_s, text)]
     window_s: float = 0.5
+    t0_ns: float = 0.0
 
 
 def sliding_stats(t, w, window_s):
@@ -173,6 +175,33 @@ def _scenario_phases(text):
     return out
 
 
+def _scenario_events(text):
+    """[(at_s, text)] of a strip-line scenario's `events:` list (simulated seconds)."""
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError:
+        return []
+    items = doc.get('events') if isinstance(doc, dict) else None
+    if not isinstance(items, list):
+        return []
+    out = []
+    for item in items:
+        if not isinstance(item, dict) or not isinstance(item.get('at_s'), (int, float)):
+            continue
+        what = item.get('log')
+        if not what:
+            parts = []
+            if 'tension_kgf' in item:
+                parts.append(f"tension {item['tension_kgf']} kgf")
+            if 'tension_n' in item:
+                parts.append(f"tension {item['tension_n']} N")
+            if isinstance(item.get('set'), dict):
+                parts.append('set ' + ', '.join(f'{k}: {v}' for k, v in item['set'].items()))
+            what = '; '.join(parts) or 'event'
+        out.append((float(item['at_s']), str(what)))
+    return sorted(out)
+
+
 def _step_series(points, t):
     """Value of a piecewise-constant series [(t, v)] at times t (nan before the first)."""
     if not points:
@@ -245,7 +274,14 @@ def detect_phases(a: Analysis, window_s, scenario=None):
             ph.flatness_m = float(np.nanmean(a.flatness[sel]))
         ph.name = _phase_name(ph)
         phases.append(ph)
-    if scenario:
+    if a.scenario_events:
+        a.scenario_phases = True
+        for p in phases:
+            settled = p.start_s + _settle_s(p.duration_s, window_s)
+            before = [text for t, text in a.scenario_events if t <= settled]
+            if before:
+                p.name = f'{before[-1]} ({p.name})'
+    elif scenario:
         a.scenario_phases = True
         _label_from_scenario(phases, scenario)
     _reductions(phases)
@@ -385,6 +421,7 @@ def build_analysis(rec, window_s=0.5) -> Analysis:
                  _transitions(events), [])
     a.damage = describe_damage(rec.reports)
     a.window_s = window_s
+    a.t0_ns = t0
     return a
 
 
@@ -449,8 +486,9 @@ def analyze(path, out=None, window_s=0.5, progress=True) -> str:
         if bar is not None:
             bar.close()
     a = build_analysis(rec, window_s)
-    scenario = _scenario_phases(rec.attachments.get('scenario.yaml', b'').decode(
-        errors='replace')) if 'scenario.yaml' in rec.attachments else []
+    scenario_text = rec.attachments.get('scenario.yaml', b'').decode(errors='replace')
+    scenario = _scenario_phases(scenario_text) if scenario_text else []
+    a.scenario_events = _align_scenario(_scenario_events(scenario_text), a)
     a.phases = detect_phases(a, window_s, scenario)
     _write_csv(a, out)
     plots = _plots(a, out)
@@ -461,6 +499,18 @@ def analyze(path, out=None, window_s=0.5, progress=True) -> str:
     if a.damage:
         text = a.damage + '\n' + text
     return text
+
+
+def _align_scenario(events, a):
+    """Scenario times (simulated s from the start) on the analysis axis.
+
+    Stamps below ~11 days are simulated time from 0 (lockstep): at_s is then an absolute
+    stamp; wall-clock stamps (realtime) are taken as starting with the first sample.
+    """
+    if not events:
+        return []
+    offset = a.t0_ns * 1e-9 if a.t0_ns < 1e15 else 0.0
+    return [(t - offset, text) for t, text in events]
 
 
 def _progress(bag, enabled):
@@ -549,6 +599,8 @@ def _write_csv(a, out):
 
 
 def _shade(ax, a):
+    for t, _ in a.scenario_events:
+        ax.axvline(t, color='tab:blue', lw=0.6, ls='--', alpha=0.5)
     for i, p in enumerate(a.phases):
         if p.control:
             ax.axvspan(p.start_s, p.end_s, color='tab:green', alpha=0.08, lw=0)
@@ -579,7 +631,7 @@ def _plots(a, out):
     axes[2].set_xlabel('time [s]')
     axes[0].legend(ncol=5, fontsize=8, loc='upper right')
     axes[0].set_title(f'Vibration per channel ({a.source}); green = control on, '
-                      'red = fault')
+                      'red = fault, blue dashes = scenario events')
     for ax in axes:
         _shade(ax, a)
         ax.grid(alpha=0.3)
@@ -699,6 +751,10 @@ def _write_report(a, bag, rec, out, plots, summary, window_s):
               '## Plots', '']
     for p in plots:
         lines += [f'![{p.stem}]({p.name})', '']
+    if a.scenario_events:
+        lines += ['## Scenario events', '', '| time [s] | event |', '|---|---|']
+        lines += [f'| {t:.3f} | {text} |' for t, text in a.scenario_events]
+        lines.append('')
     lines += ['## Faults and events (changes of status only)', '']
     if a.events:
         lines += ['| time [s] | level | source | message |', '|---|---|---|---|']
