@@ -95,6 +95,17 @@ def test_split_by_size(tmp_path):
     assert dict(counts) == expected
 
 
+def test_split_by_duration(tmp_path):
+    expected = write_bag(tmp_path / 'b', duration_s=2.0, rate_hz=200.0,
+                         max_bag_duration_s=0.5)
+    bag = open_bag(tmp_path / 'b')
+    assert [f.name for f in bag.files] == [f'b_{i}.mcap' for i in range(4)]
+    meta = yaml.safe_load((tmp_path / 'b' / 'metadata.yaml').read_text())
+    files = meta['rosbag2_bagfile_information']['files']
+    assert [f['duration']['nanoseconds'] for f in files] == [495_000_000] * 4
+    assert rosbags_counts(tmp_path / 'b') == expected
+
+
 def test_info_cli(tmp_path):
     expected = write_bag(tmp_path / 'b', duration_s=2.0, rate_hz=200.0)
     result = run_cli('info', tmp_path / 'b')

@@ -17,7 +17,7 @@ from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 from rosbags.highlevel import AnyReader
 from strip_bag.recover import recover
-from synthetic import write_bag
+from synthetic import T0_NS, write_bag
 from traffic import publish_traffic
 
 pytestmark = [pytest.mark.ros, pytest.mark.graph]
@@ -177,10 +177,14 @@ def test_play_keeps_the_recorded_timing(tmp_path, ros_env, rclpy_context):
         lambda m: arrivals['gaps'].append((time.monotonic(), int(m.header.frame_id))), qos)
     node.create_subscription(Float64, '/strip/tension',
                              lambda m: arrivals['tension'].append(m.data), 10)
+    from rosgraph_msgs.msg import Clock
+    node.create_subscription(
+        Clock, '/clock',
+        lambda m: arrivals['clock'].append(m.clock.sec * 10**9 + m.clock.nanosec), 100)
     executor = EventsExecutor(context=rclpy_context)
     executor.add_node(node)
     player = subprocess.Popen(STRIP_BAG + ['play', str(tmp_path / 'b'), '--rate', str(speed),
-                                           '--start-delay', '3'],
+                                           '--start-delay', '3', '--clock'],
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                               env=ros_env)
     try:
@@ -199,6 +203,10 @@ def test_play_keeps_the_recorded_timing(tmp_path, ros_env, rclpy_context):
     n = int(duration_s * rate_hz)
     assert len(got) >= 0.98 * n, f'{len(got)} of {n} samples arrived'
     assert arrivals['tension'] == [5884.0]
+    # --clock: the recorded time at 100 Hz of recorded time, increasing
+    clock = np.array(arrivals['clock'])
+    assert len(clock) >= 0.9 * duration_s * 100 and np.all(np.diff(clock) > 0)
+    assert clock[0] >= T0_NS and clock[-1] <= T0_NS + int(duration_s * 1e9) + 10**7
     t = np.array([a for a, _ in got])
     k = np.array([i for _, i in got])
     assert np.all(np.diff(k) > 0), 'played in order'
