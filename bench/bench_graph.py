@@ -1,0 +1,182 @@
+"""Whole-graph speed: real-time loop closure and latency, CPU per process, lockstep speed.
+
+    .venv/bin/python bench/bench_graph.py [--runs 3] [--seconds 20] [--no-fifo]
+
+Starts the graph as strip-line does (plant, one five-channel controller process, gain
+scheduler, recorder; own ROS domain, localhost) and reads the plant's status, which
+measures on the plant side: the share of samples answered by every channel before the
+next sample (loops closed), and the latency from publishing a gap sample to receiving
+its force command (p50/p99/max per status period).  CPU per process from /proc.
+Variants: real time at 1 kHz; real time with the plant and controller under
+SCHED_FIFO (chrt -f 80) if the machine allows; lockstep (simulated s per wall s).
+Prints one JSON document (medians over the runs, machine noted).  Never fails on speed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import random
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+BIN = Path(sys.prefix) / 'bin'
+KGF = 9.80665
+CLK = os.sysconf('SC_CLK_TCK')
+
+
+def cpu_seconds(pid: int) -> float:
+    try:
+        fields = Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
+    except OSError:
+        return float('nan')
+    return (int(fields[11]) + int(fields[12])) / CLK
+
+
+def run_graph(mode: str, seconds: float, fifo: bool, record: bool, tmp: Path) -> dict:
+    from strip_line.config import nest
+    from strip_line.process import Child, ProcessManager
+    domain = random.SystemRandom().randint(1, 100)
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
+               PYTHONUNBUFFERED='1', OPENBLAS_NUM_THREADS='1', OMP_NUM_THREADS='1')
+    os.environ['ROS_DOMAIN_ID'] = str(domain)
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    nodes = {
+        'strip_sim': ('strip_sim', {'mode': mode, 'status_period_s': 1.0,
+                                    'lockstep.startup_timeout_s': 60.0}),
+        'strip_ppf_controller': ('strip_ppf_controller', {'use_sim_time': True,
+                                                          'channels': [1, 2, 3, 4, 5]}),
+        'gain_scheduler': ('gain_scheduler', {'use_sim_time': True,
+                                              'tension_min_n': 400 * KGF,
+                                              'tension_max_n': 1500 * KGF}),
+    }
+    params = tmp / 'params.yaml'
+    params.write_text(yaml.safe_dump({f'/{n}': {'ros__parameters': nest(p)}
+                                      for n, (_, p) in nodes.items()}))
+    pm = ProcessManager(stop_timeout_s=3.0)
+    statuses = []
+    import rclpy
+    from diagnostic_msgs.msg import DiagnosticStatus
+    from rclpy.experimental import EventsExecutor
+    from std_msgs.msg import Float64
+    from strip_ros_common import qos, topics
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=domain)
+    node = rclpy.create_node('bench_probe', context=ctx)
+    ex = EventsExecutor(context=ctx)
+    ex.add_node(node)
+    node.create_subscription(DiagnosticStatus, topics.PLANT_STATUS, lambda m: statuses.append(
+        (time.monotonic(), {kv.key: kv.value for kv in m.values})), qos.latched())
+    tension = node.create_publisher(Float64, topics.TENSION, qos.latched())
+    tension.publish(Float64(data=600 * KGF))
+    try:
+        if record:
+            pm.start(Child('strip_bag_record', [str(BIN / 'strip-bag'), 'record', '--output',
+                                                str(tmp / 'bags')], tmp / 'rec.log', env=env,
+                           ready_line='strip-bag: recording to'), ready_timeout_s=60)
+        for name, (exe, _) in nodes.items():
+            argv = [str(BIN / exe), '--ros-args', '--params-file', str(params),
+                    '-r', f'__node:={name}']
+            if fifo and name in ('strip_sim', 'strip_ppf_controller'):
+                argv = ['chrt', '-f', '80'] + argv
+            pm.start(Child(name, argv, tmp / f'{name}.log', env=env))
+
+        def spin_until(pred, timeout):
+            end = time.monotonic() + timeout
+            while time.monotonic() < end and not pred():
+                ex.spin_once(timeout_sec=0.05)
+
+        # warm up: controllers answering, 3 s of running
+        spin_until(lambda: statuses and float(statuses[-1][1]['sim_time_s']) > 3.0
+                   and statuses[-1][1]['timed_out_channels'] == 'none', 120)
+        t0 = time.monotonic()
+        sim0 = float(statuses[-1][1]['sim_time_s'])
+        cpu0 = {c.name: cpu_seconds(c.pid) for c in pm.children}
+        n0 = len(statuses)
+        spin_until(lambda: time.monotonic() - t0 >= seconds, seconds + 30)
+        cpu1 = {c.name: cpu_seconds(c.pid) for c in pm.children}
+        wall = time.monotonic() - t0
+        window = [s for _, s in statuses[n0:]]
+        sim1 = float(statuses[-1][1]['sim_time_s'])
+        dead = [c.name for c in pm.exited()]
+    finally:
+        ex.remove_node(node)
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+        pm.stop_all()
+    samples = sum(int(s['samples_in_period']) for s in window)
+    closed = sum(int(s['samples_in_period']) * float(s['loops_closed_pct']) / 100
+                 for s in window if s['loops_closed_pct'] != 'nan')
+    p50 = [float(s['latency_p50_us']) for s in window]
+    p99 = [float(s['latency_p99_us']) for s in window]
+    mx = [float(s['latency_max_us']) for s in window]
+    return {
+        'mode': mode, 'fifo': fifo, 'record': record, 'wall_s': round(wall, 2),
+        'sim_s_per_wall_s': round((sim1 - sim0) / wall, 3),
+        'loop_rate_hz': round(samples / wall, 1) if samples else None,
+        'loops_closed_pct': round(100 * closed / samples, 2) if samples else None,
+        'latency_us': {'p50_median_of_periods': float(np.median(p50)) if p50 else None,
+                       'p99_median_of_periods': float(np.median(p99)) if p99 else None,
+                       'p99_worst_period': max(p99) if p99 else None,
+                       'max': max(mx) if mx else None},
+        'overruns': int(window[-1]['overruns']) if window else None,
+        'cpu_pct_per_process': {n: round(100 * (cpu1[n] - cpu0[n]) / wall, 1) for n in cpu0},
+        'dead_nodes': dead,
+    }
+
+
+def median_of(runs: list[dict]) -> dict:
+    def med(key, sub=None):
+        vals = [r[key][sub] if sub else r[key] for r in runs]
+        vals = [v for v in vals if v is not None]
+        return float(np.median(vals)) if vals else None
+    out = {'runs': len(runs), 'sim_s_per_wall_s': med('sim_s_per_wall_s'),
+           'loop_rate_hz': med('loop_rate_hz'), 'loops_closed_pct': med('loops_closed_pct'),
+           'latency_us': {k: med('latency_us', k) for k in runs[0]['latency_us']},
+           'cpu_pct_per_process': {n: float(np.median([r['cpu_pct_per_process'][n]
+                                                       for r in runs]))
+                                   for n in runs[0]['cpu_pct_per_process']},
+           'each_run': runs}
+    return out
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--runs', type=int, default=3)
+    ap.add_argument('--seconds', type=float, default=20.0, help='measured wall s per run')
+    ap.add_argument('--no-fifo', action='store_true')
+    args = ap.parse_args()
+    fifo_ok = not args.no_fifo and shutil.which('chrt') is not None and subprocess.run(
+        ['chrt', '-f', '80', 'true'], capture_output=True).returncode == 0
+    variants = [('realtime', False, True), ('lockstep', False, True)]
+    if fifo_ok:
+        variants.insert(1, ('realtime', True, True))
+    result = {'machine': {'cpus': os.cpu_count(), 'platform': platform.platform(),
+                          'processor': platform.processor() or platform.machine(),
+                          'load_avg_at_start': os.getloadavg()},
+              'graph': 'strip_sim + strip_ppf_controller (5 channels, 1 process) + '
+                       'gain_scheduler + strip-bag record',
+              'sample_rate_hz': 1000}
+    for mode, fifo, record in variants:
+        runs = []
+        for _ in range(args.runs):
+            with tempfile.TemporaryDirectory() as tmp:
+                runs.append(run_graph(mode, args.seconds, fifo, record, Path(tmp)))
+        key = f'{mode}{"_fifo" if fifo else ""}{"_recording" if record else ""}'
+        result[key] = median_of(runs)
+    result['machine']['load_avg_at_end'] = os.getloadavg()
+    print(json.dumps(result, indent=1))
+    return 0
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())
