@@ -72,9 +72,13 @@ def test_eq62_entries_within_two_percent(dc_result, paper):
 
 def test_table3_calculated_within_one_percent(dc_result, paper):
     calc = paper['table3_kppf_at_instability']['calculation_5_to_20_hz']
+    k_neg = dc_result['magnet_negative_stiffness_n_per_m']
+    assert k_neg == pytest.approx(563.33, rel=1e-4)  # 4 k_m i_b^2 / g0^3, pilot line
     for row in dc_result['table3']:
         assert row['ours_n_per_m'] == pytest.approx(calc[f"{row['tension_kgf']:.0f}_kgf"],
                                                     rel=0.01)
+        assert row['with_magnet_stiffness_n_per_m'] == pytest.approx(
+            row['ours_n_per_m'] - k_neg)
 
 
 def test_fig12_det_crosses_zero_at_k_crit(dc_result):

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..actuator import electromagnet_negative_stiffness
 from ..params import StripParameters
 from ..stability import dc_gain, det_margin, det_polynomial, k_crit_equal
 from . import context
@@ -60,6 +61,8 @@ def run(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
     curve_t = np.linspace(lo, hi, n_curve)
     curve_k = [k_crit_equal(g_at(float(kgf)))
                for kgf in context.progress(curve_t, progress, 'K_crit(T)')]
+    k_neg = electromagnet_negative_stiffness()
+    out['magnet_negative_stiffness_n_per_m'] = k_neg
     table3 = []
     for kgf in context.PAPER_TENSIONS_KGF:
         key = f'{kgf:.0f}_kgf'
@@ -69,6 +72,10 @@ def run(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
                'experiments': {f: v[key] for f, v in expt.items()}}
         ex = np.array(list(row['experiments'].values()), dtype=float)
         row['experiment_mean'] = float(ex.mean())
+        # The pilot magnets' negative stiffness (bias 0.65 A) lowers the true limit.
+        row['with_magnet_stiffness_n_per_m'] = kc - k_neg
+        row['experiment_mean_rel_to_with_magnets'] = float((ex.mean() - (kc - k_neg))
+                                                           / (kc - k_neg))
         row['experiment_rel_to_ours'] = ((ex - kc) / kc).tolist()
         table3.append(row)
     out['table3'] = table3

@@ -126,6 +126,10 @@ def k_crit_curve(res: dict, out: Path) -> str:
     fig, ax = plt.subplots(figsize=(7, 4.5))
     cv = res['k_crit_curve']
     ax.plot(cv['tension_kgf'], cv['k_crit_n_per_m'], 'C0-', label='ours, 1/lambda_max(g)')
+    if 'magnet_negative_stiffness_n_per_m' in res:
+        k_neg = res['magnet_negative_stiffness_n_per_m']
+        ax.plot(cv['tension_kgf'], np.array(cv['k_crit_n_per_m']) - k_neg, 'C0--', lw=1,
+                label=f"ours minus the magnets' negative stiffness ({k_neg:.0f} N/m)")
     t3 = res['table3']
     ax.plot([r['tension_kgf'] for r in t3], [r['paper_calculated'] for r in t3], 'kD',
             mfc='none', ms=8, label='Table 3, calculated')
@@ -138,7 +142,7 @@ def k_crit_curve(res: dict, out: Path) -> str:
     ax.set_ylabel('K_PPF at instability [N/m]')
     ax.set_title('Stability limit against tension (Table 3)')
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc='lower right')
     return _save(fig, out / 'fig_kcrit_tension.png')
 
 

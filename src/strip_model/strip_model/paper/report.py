@@ -155,16 +155,24 @@ def section_dcgain(res, figs, csvs) -> str:
                      f"{res['k_crit_n_per_m']:.1f} N/m.\n")
     lines += ['\n**Table 3** (K_PPF at instability [N/m]):\n',
               '| tension | ours | paper, calculated | error | experiments (5/10/15/20/30 Hz) '
-              '| experiment mean vs ours |', '|---|---|---|---|---|---|']
+              '| experiment mean vs ours | ours with magnet stiffness | experiment mean vs '
+              'that |', '|---|---|---|---|---|---|---|---|']
     for r in res['table3']:
         ex = '/'.join(str(v) for v in r['experiments'].values())
         lines.append(f"| {r['tension_kgf']:.0f} kgf | {r['ours_n_per_m']:.1f} | "
                      f"{r['paper_calculated']} | {_pct(r['rel_error'])} | {ex} | "
-                     f"{_pct((r['experiment_mean'] - r['ours_n_per_m']) / r['ours_n_per_m'])} |")
+                     f"{_pct((r['experiment_mean'] - r['ours_n_per_m']) / r['ours_n_per_m'])} | "
+                     f"{r['with_magnet_stiffness_n_per_m']:.1f} | "
+                     f"{_pct(r['experiment_mean_rel_to_with_magnets'])} |")
     cv = res['k_crit_curve']
     rel_ex = np.concatenate([r['experiment_rel_to_ours'] for r in res['table3']]) * 100
     lo_ex, hi_ex = rel_ex.min(), rel_ex.max()
     n_below, n_ex = int(np.sum(rel_ex < 0)), rel_ex.size
+    mag = [100 * r['experiment_mean_rel_to_with_magnets'] for r in res['table3']]
+    mag_lo, mag_hi = min(mag), max(mag)
+    below_all = ('every' if all(
+        min(r['experiments'].values()) > r['with_magnet_stiffness_n_per_m']
+        for r in res['table3']) else 'nearly every')
     lines += ['', _fig(figs),
               '**What matches, what differs.** g is symmetric, positive definite and '
               'centro-symmetric like eq. (62), every entry within 1 %; det(I - K g) falls '
@@ -174,8 +182,14 @@ def section_dcgain(res, figs, csvs) -> str:
               'frequencies 0.01-0.05 % high at the first modes, where most of g lives). The '
               f'experiments scatter by {lo_ex:+.0f} to {hi_ex:+.0f} % around our value, as '
               f'in the paper; {n_below} of {n_ex} lie below it, more so at higher tension. '
-              "A lower measured limit is what the magnets' negative stiffness (left out "
-              'here, as in the paper) would give. The curve '
+              "The pilot magnets' negative stiffness (left out of the calculation, as in "
+              f"the paper; {res['magnet_negative_stiffness_n_per_m']:.0f} N/m per actuator "
+              'at the 0.65 A bias, `strip_model.actuator`) would lower the limit by exactly '
+              f'that much, to below {below_all} experiment (the experiment means lie '
+              f'{mag_lo:+.0f} to {mag_hi:+.0f} % above it): the measured limits agree better '
+              'with the plain model, so on the pilot line the amplifiers or the magnets '
+              'must leave less negative stiffness than the ideal i^2/g^2 law gives. '
+              'The curve '
               f"rises from {cv['k_crit_n_per_m'][0]:.0f} N/m at {cv['tension_kgf'][0]:.0f} kgf "
               f"to {cv['k_crit_n_per_m'][-1]:.0f} N/m at {cv['tension_kgf'][-1]:.0f} kgf, "
               'nearly proportional to the tension (the membrane stiffness dominates the '
@@ -205,6 +219,8 @@ def section_root_locus(res, figs, csvs) -> str:
     for c in res['filter_check']:
         lines.append(f"| {c['filter_hz']:g} | {c['k_cross_n_per_m']:.3f} | "
                      f"{_pct(c['rel_to_dc_k_crit'])} | {c['crossing_root'][1]:.4f} |")
+    shifts = [c['k_cross_n_per_m'] - res['k_crit_dc_n_per_m'] for c in res['filter_check']]
+    shift_lo, shift_hi = min(shifts), max(shifts)
     sc = res['sign_check']
     neg = sc['negative_ppf']
     lines += ['', 'Sign conventions (the paper states u = +K_PPF p and '
@@ -219,15 +235,17 @@ def section_root_locus(res, figs, csvs) -> str:
     lines += ['', _fig(figs),
               '**What matches, what differs.** As in Fig. 13(a) the roots leaving the PPF '
               'poles travel left and down toward the real axis; as in Fig. 13(b) the '
-              'integrator roots start at -K_int lambda_i(g) on the negative real axis, meet '
-              'roots coming from the PPF loop, turn into a complex pair and cross the '
-              'imaginary axis at a low frequency (well under 1 rad/s), just below the DC '
-              f"limit: {res['k_cross_n_per_m']:.2f} N/m against {res['k_crit_dc_n_per_m']:.2f} "
+              'integrator roots start at -K_int lambda_i(g) (crosses), move left along the '
+              'negative real axis, meet a root coming from the PPF loop, turn back as a '
+              'complex pair and cross the imaginary axis at a low frequency '
+              f"({res['crossing_root'][1]:.2f} rad/s), next to the DC limit: "
+              f"{res['k_cross_n_per_m']:.2f} N/m against {res['k_crit_dc_n_per_m']:.2f} "
               'N/m, the same 0.3 % above the paper as our K_crit. The filter frequency moves '
               f"the crossing by at most {100 * res['filter_check_spread_rel']:.3f} % "
               f"({res['filter_check_spread_n_per_m']:.2f} N/m over 1-30 Hz): without the "
               'integrator it does not move it at all (the limit is the DC condition), and '
-              'the small integrator shifts it by amounts that grow with w_f. The loop is the '
+              f'the slow integrator shifts it by {shift_lo:+.2f} to {shift_hi:+.2f} N/m, '
+              'upward for slow filters and downward for fast ones. The loop is the '
               "paper's non-minimal block form of eq. (17): each physical mode appears once "
               'per input block, and the copies that no actuator combination reaches keep '
               'their open-loop eigenvalues (the points that do not move in the locus).\n',
