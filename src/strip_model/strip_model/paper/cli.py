@@ -243,6 +243,8 @@ def main(argv=None) -> int:
     progress = not args.no_progress and sys.stderr.isatty()
     params = StripParameters()
     try:
+        if args.out is not None:  # fail on an unwritable folder before computing
+            args.out.mkdir(parents=True, exist_ok=True)
         if args.command == 'report':
             start = time.monotonic()
             summaries = report.run_all(
