@@ -54,6 +54,12 @@ def test_bad_arguments_one_line(argv, needle, capsys):
     assert '\n' not in err and 'Traceback' not in err
 
 
+def test_unwritable_output_fails_before_computing(capsys):
+    assert cli.main(['threshold', '--out', '/proc/no-such-dir/x']) == 1
+    err = capsys.readouterr().err
+    assert err.startswith('strip-analyze: error: cannot write output') and err.count('\n') == 1
+
+
 def test_console_script_usage_error_exit_code():
     proc = subprocess.run([sys.executable, '-m', 'strip_model.paper.cli', 'modes',
                            '--n-modes', '2'], capture_output=True, text=True, timeout=60)
