@@ -242,9 +242,9 @@ def test_guard_trips_on_instability_before_the_magnet(reduced, ratio, seed):
     assert guard.tripped
     assert guard.trip.time_s > 1.5
     assert peak < 6.5e-3  # 15 mm to the magnet
-    if ratio <= 1.3:
-        assert peak < 3e-3  # caught by the growth tests, not only the excursion limit
-        assert 'grew' in guard.trip.reason
+    if ratio <= 1.1:
+        assert peak < 3e-3  # caught by the drift test, not only the excursion limit
+        assert 'drifting' in guard.trip.reason
     assert final < peak + 1e-3  # after the cut the loop is stable again
     assert 'channel' in guard.trip.reason
 
@@ -268,31 +268,36 @@ def test_guard_excursion_latches_and_resets():
     guard = InstabilityGuard(GuardSettings(excursion_limit_m=5e-3))
     assert guard.update([0.0, 0.001, np.nan, 0.0, 0.0], 0.0) is None
     trip = guard.update([0.0, 0.0, -0.0051, 0.0, 0.0], 0.001)
-    assert trip is not None and trip.channel == 3 and '5.10 mm' in trip.reason
+    assert trip is not None and trip.channel == 3 and '-5.10 mm' in trip.reason
     assert guard.update([0.0] * 5, 0.002) is None and guard.tripped  # latched
     guard.reset()
     assert not guard.tripped
 
 
-def test_guard_growth_detector_on_synthetic_envelopes():
-    t = np.arange(0, 3.0, DT)
-    grow = 2e-4 * np.exp(1.5 * t) * np.sin(2 * np.pi * 9 * t)
+def test_guard_drift_detector_on_synthetic_signals():
+    t = np.arange(0, 4.0, DT)
+    vibration = 1e-3 * np.sin(2 * np.pi * 8 * t)
+    drift = 1e-4 * np.exp(1.5 * t)
     guard = InstabilityGuard()
-    trips = [guard.update([g, 0, 0, 0, 0], tk) for tk, g in zip(t, grow)]
+    trips = [guard.update([d + v, 0, 0, 0, 0], tk) for tk, d, v in zip(t, drift, vibration)]
     first = next(k for k, tr in enumerate(trips) if tr is not None)
-    assert 'grew' in trips[first].reason and abs(grow[first]) < 2e-3
-    # a disturbance switched on and building up to a steady level does not trip
-    build = 2e-3 * (1 - np.exp(-t / 0.3)) * np.sin(2 * np.pi * 5 * t)
-    guard = InstabilityGuard()
-    assert all(guard.update([b, 0, 0, 0, 0], tk) is None for tk, b in zip(t, build))
+    assert 'drifting towards the +z magnet' in trips[first].reason
+    assert drift[first] < 1.5e-3
+    # a crossbow appearing as a ramp, a step and growing vibration without drift do not trip
+    for signal in (np.clip(t - 1.0, 0, 2.0) * 1.5e-3 + vibration,
+                   np.where(t > 1.0, 2e-3, 0.0) * (1 - np.exp(-(t - 1.0).clip(0) / 0.3)),
+                   vibration * np.exp(0.5 * t).clip(max=4.0)):
+        guard = InstabilityGuard()
+        assert all(guard.update([x, 0, 0, 0, 0], tk) is None for tk, x in zip(t, signal))
 
 
 def test_guard_restarts_windows_when_time_jumps_back():
     guard = InstabilityGuard()
     for k in range(2000):
         guard.update([1e-3 * 1.001 ** k] + [0.0] * 4, k * DT)
+    assert len(guard._means) > 0
     guard.update([0.0] * 5, 0.0)
-    assert len(guard._envelopes) == 0
+    assert len(guard._means) == 0
 
 
 def test_guard_settings_validated():

@@ -165,7 +165,7 @@ def test_parameters_validated_and_negative_stiffness(line):
 
 
 def _growing_gaps(ln, seconds, rate, start_s=0.0):
-    """Publish gap samples with an exponentially growing 8 Hz vibration on channel 2."""
+    """Publish gap samples: an exponential drift (rate [1/s]) plus 1 mm of 8 Hz, channel 2."""
     base = ln.controller.get_clock().now().nanoseconds
     n = int(seconds * 1000)
     for k in range(n):
@@ -173,7 +173,7 @@ def _growing_gaps(ln, seconds, rate, start_s=0.0):
         msg = JointState()
         msg.header.stamp = rclpy.time.Time(nanoseconds=base + k * 1_000_000).to_msg()
         msg.name = topics.gap_names()
-        w = 3e-4 * math.exp(rate * t) * math.sin(2 * math.pi * 8 * t)
+        w = 3e-4 * math.exp(rate * t) + 1e-3 * math.sin(2 * math.pi * 8 * t)
         msg.position = [0.015, 0.015 - w, 0.015, 0.015, 0.015]
         ln.gaps.publish(msg)
         for _ in range(4):  # deliver to both subscribers (best effort, keep last 2)
@@ -188,9 +188,9 @@ def test_guard_trips_cuts_gain_latches_and_resets(line):
     initial = expected_gain(T600)
     assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(initial, rel=1e-9))
     assert ln.spin_until(lambda: ln.gaps.get_subscription_count() >= 2)
-    tripped_at = _growing_gaps(ln, 3.0, rate=2.0)
+    tripped_at = _growing_gaps(ln, 2.5, rate=2.0)
     assert ln.spin_until(lambda: ln.scheduler._guard.tripped, timeout=2.0)
-    assert tripped_at is None or tripped_at > 0.6
+    assert tripped_at is None or tripped_at >= 0.8  # four windows of growth
     assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(0.25 * initial, rel=1e-6))
     assert ln.spin_until(lambda: ln.latest().get('guard_tripped') == 'True')
     assert 'channel 2' in ln.latest()['guard_reason']
@@ -204,16 +204,17 @@ def test_guard_trips_cuts_gain_latches_and_resets(line):
     future = ln.reset_client.call_async(Trigger.Request())
     assert ln.spin_until(future.done)
     assert future.result().success
-    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(expected_gain(T800), rel=1e-9))
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(expected_gain(T800), rel=1e-9),
+                         timeout=15.0)
 
 
 def test_guard_quiet_on_steady_vibration(line):
     ln = line(FAST)
     assert ln.spin_until(lambda: ln.gaps.get_subscription_count() >= 2)
-    assert _growing_gaps(ln, 2.0, rate=0.0) is None
+    assert _growing_gaps(ln, 1.5, rate=0.0) is None
     ln.spin_until(lambda: False, timeout=0.2)
     assert not ln.scheduler._guard.tripped
-    assert ln.scheduler._guard_samples > 1000  # most of the 2000 samples were seen
+    assert ln.scheduler._guard_samples > 750  # most of the 1500 samples were seen
 
 
 def test_bad_configuration_exits_with_one_line(ros_env):

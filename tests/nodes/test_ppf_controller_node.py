@@ -23,8 +23,13 @@ class Harness:
     """The node under test plus a probe node that plays the plant."""
 
     def __init__(self, context, overrides=(), node_name='strip_ppf_controller'):
+        overrides = list(overrides)
+        if not any(p.name == 'max_sample_age_s' for p in overrides):
+            # the tests step stamps by 1 ms per sample, slower than real time on a loaded
+            # machine: only the staleness tests use the default age limit
+            overrides.append(Parameter('max_sample_age_s', value=1.0))
         self.node = PpfControllerNode(node_name, context=context,
-                                      parameter_overrides=list(overrides))
+                                      parameter_overrides=overrides)
         self.probe = rclpy.create_node('probe', context=context)
         self.gaps = self.probe.create_publisher(JointState, topics.GAPS, qos.control_stream())
         self.clock_pub = self.probe.create_publisher(Clock, topics.CLOCK, 10)
@@ -126,7 +131,7 @@ def test_bad_and_missing_gaps_give_zero_for_that_channel_only(harness):
 
 
 def test_stale_sample_never_reaches_the_output(harness):
-    h = harness()
+    h = harness(overrides=[Parameter('max_sample_age_s', value=0.02)])
     h.send([NOMINAL - 0.002] * 5)
     old = h.now() - rclpy.duration.Duration(seconds=1.0)
     h.node._last_stamp_ns = None  # not a time jump: a late sample from the past
@@ -208,7 +213,8 @@ def test_single_channel_arrangement(harness):
 
 
 def test_use_sim_time_follows_clock(harness):
-    h = harness(overrides=[Parameter('use_sim_time', value=True)])
+    h = harness(overrides=[Parameter('use_sim_time', value=True),
+                           Parameter('max_sample_age_s', value=0.02)])
     sim = rclpy.time.Time(seconds=42.0)
     msg = Clock()
     msg.clock = sim.to_msg()

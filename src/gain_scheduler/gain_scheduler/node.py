@@ -49,6 +49,7 @@ from strip_ros_common import qos, topics
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
 ACTUATOR_MODELS = ('ideal', 'electromagnet')
+REQUEST_TIMEOUT_S = 1.0  # wall time before an unanswered parameter request is re-sent
 
 # name: (default, description, (low, high) or None, read_only)
 PARAMETERS = {
@@ -88,18 +89,17 @@ PARAMETERS = {
     'precompute_step_n': (500.0, 'tension step [N] of limits precomputed at start so a fall '
                           'acts at once from the cache; 0 = none', (0.0, 1.0e5), True),
     'guard_enabled': (True, 'run the instability guard on /strip/gaps', None, False),
-    'guard_window_s': (0.2, 'guard envelope window [s] (at least one period of the slowest '
-                       'vibration)', (0.01, 10.0), False),
-    'guard_growth_windows': (3, 'consecutive growing windows that trip the guard', (2, 50),
-                             False),
-    'guard_min_window_growth': (1.05, 'least growth factor per window [-]', (1.001, 100.0),
-                                False),
-    'guard_growth_factor': (1.4, 'least total growth over those windows [-]', (1.001, 1000.0),
+    'guard_window_s': (0.2, "interval [s] between the guard's drift checks", (0.01, 10.0),
+                       False),
+    'guard_smoothing_s': (0.15, 'time constant [s] of the two-pole low-pass that removes '
+                          'the vibration before the drift test', (0.001, 10.0), False),
+    'guard_growth_windows': (5, 'consecutive windows of growing mean displacement that trip '
+                             'the guard', (2, 50), False),
+    'guard_min_window_growth': (1.1, 'least growth of the mean per window [-]',
+                                (1.001, 100.0), False),
+    'guard_growth_factor': (1.6, 'least total growth over those windows [-]', (1.001, 1000.0),
                             False),
-    'guard_fast_window_growth': (1.3, 'two consecutive windows growing at least this much '
-                                 '(steadily, from above the floor) trip at once [-]',
-                                 (1.001, 100.0), False),
-    'guard_floor_m': (0.5e-3, 'envelopes below this [m] never trip (noise)', (0.0, 0.1),
+    'guard_floor_m': (0.5e-3, 'a mean drift below this [m] never trips', (0.0, 0.1),
                       False),
     'guard_excursion_limit_m': (6e-3, '|displacement| beyond this [m] trips at once',
                                 (1e-4, 0.1), False),
@@ -151,13 +151,13 @@ def schedule_settings(values: dict) -> ScheduleSettings:
 
 def guard_settings(values: dict) -> GuardSettings:
     return GuardSettings(window_s=values['guard_window_s'],
+                         smoothing_s=values['guard_smoothing_s'],
                          growth_windows=int(values['guard_growth_windows']),
                          min_window_growth=values['guard_min_window_growth'],
                          growth_factor=values['guard_growth_factor'],
                          floor_m=values['guard_floor_m'],
                          excursion_limit_m=values['guard_excursion_limit_m'],
-                         trip_gain_fraction=values['guard_trip_gain_fraction'],
-                         fast_window_growth=values['guard_fast_window_growth'])
+                         trip_gain_fraction=values['guard_trip_gain_fraction'])
 
 
 class ControllerLink:
@@ -381,6 +381,12 @@ class GainSchedulerNode(Node):
         for link in self._links:
             if link.pending is not None and link.pending[0].done():
                 self._collect(link, *link.pending)
+            elif link.pending is not None and now - link.last_sent > REQUEST_TIMEOUT_S:
+                # a reply can be lost while discovery is incomplete: ask again
+                link.pending[0].cancel()
+                link.pending = None
+                link.last_error = f'{link.name}: no reply to set k_ppf within ' \
+                    f'{REQUEST_TIMEOUT_S:g} s; retrying'
             if not link.client.services_are_ready():
                 link.last_error = f'{link.name}: parameter service not available'
                 continue

@@ -23,8 +23,8 @@ rules of :class:`GainSchedule` (ROS-free, time comes in as ``dt``):
   that the gain rises at the limited rate.
 
 :class:`InstabilityGuard` watches the displacements: it latches a trip when the window
-envelope of some channel grows exponentially (not a disturbance building up to a steady
-level) or when a displacement exceeds an absolute excursion limit.
+mean of some channel drifts away exponentially (the PPF loop goes unstable at DC) or
+when a displacement exceeds an absolute excursion limit.
 """
 
 from __future__ import annotations
@@ -359,28 +359,29 @@ class GainSchedule:
 class GuardSettings:
     """Instability guard thresholds (SI units).
 
-    ``window_s``: envelope window [s]; ``growth_windows``: consecutive window-to-window
-    growths needed; ``min_window_growth``: each envelope at least this factor above the
-    previous; ``growth_factor``: total growth over those windows; ``floor_m``: envelopes
-    below it never trip (noise); ``excursion_limit_m``: |w| beyond it trips at once (the
-    magnets are ``nominal_gap`` = 15 mm away); ``trip_gain_fraction``: K_PPF after a trip,
-    as a fraction of the gain at the trip; ``fast_window_growth``: two consecutive windows
-    each growing at least this much, the second at least as fast as the first, trip
-    without waiting for ``growth_windows`` (a fast divergence), if the first of them is
-    already above ``floor_m`` and the growth is steady (second ratio <= first ratio^3).
+    ``window_s``: interval [s] at which the drift is checked; ``smoothing_s``: time
+    constant [s] of the two-pole low-pass that removes the vibration from w (1 Hz: the
+    5 Hz eccentricity and the strip modes, 7 Hz and up, are attenuated 20-50 times);
+    ``growth_windows``: consecutive growing windows needed; ``min_window_growth``: each
+    window mean at least this factor above the previous; ``growth_factor``: total growth
+    over those windows; ``floor_m``: a drift below this never trips (noise, crossbow
+    residue); ``excursion_limit_m``: |w| beyond it trips at once (the magnets are
+    ``nominal_gap`` = 15 mm away); ``trip_gain_fraction``: K_PPF after a trip, as a
+    fraction of the gain at the trip.
     """
 
     window_s: float = 0.2
-    growth_windows: int = 3
-    min_window_growth: float = 1.05
-    growth_factor: float = 1.4
+    smoothing_s: float = 0.15
+    growth_windows: int = 5
+    min_window_growth: float = 1.1
+    growth_factor: float = 1.6
     floor_m: float = 0.5e-3
     excursion_limit_m: float = 6e-3
     trip_gain_fraction: float = 0.25
-    fast_window_growth: float = 1.3
 
     def __post_init__(self) -> None:
         _number('window_s [s]', self.window_s, 0.0, 10.0, open_low=True)
+        _number('smoothing_s [s]', self.smoothing_s, 0.0, 10.0, open_low=True)
         if not isinstance(self.growth_windows, int) or not 2 <= self.growth_windows <= 50:
             raise ValueError(f'growth_windows must be an integer 2-50, got '
                              f'{self.growth_windows!r}')
@@ -389,7 +390,6 @@ class GuardSettings:
         _number('floor_m [m]', self.floor_m, 0.0, 1.0)
         _number('excursion_limit_m [m]', self.excursion_limit_m, 0.0, 1.0, open_low=True)
         _number('trip_gain_fraction', self.trip_gain_fraction, 0.0, 1.0)
-        _number('fast_window_growth', self.fast_window_growth, 1.0, 100.0, open_low=True)
 
 
 @dataclass
@@ -397,19 +397,29 @@ class GuardTrip:
     reason: str
     channel: int  # 1-based
     time_s: float
-    envelope_m: float
+    level_m: float  # the window mean or displacement that tripped [m]
 
 
 @dataclass
 class InstabilityGuard:
-    """Latches a trip on exponential growth of a channel's envelope or a large excursion.
+    """Latches a trip on an exponential drift of a channel or a large excursion.
 
-    ``update(w, t)`` takes one sample of the displacements w [m] (NaN = missing) at time t
-    [s].  Growth test per completed window: the last ``growth_windows`` window-to-window
-    ratios of the envelope max|w| all exceed ``min_window_growth``, multiply to at least
-    ``growth_factor``, the latest is at least half the first in log (growth not slowing:
-    a disturbance or a resonance building up to a steady level slows down, an unstable
-    loop does not), and the envelope exceeds ``floor_m``.
+    Why a drift: the PPF loop on the collocated (negative-imaginary) strip loses
+    stability at DC, det(I - g K) = 0 (eqs. 49-50): beyond K_crit a real pole enters the
+    right half plane and the strip creeps towards a magnet without oscillating, and the
+    integral loop's limit is close to it (section 3.4, Fig. 13: the roots cross near the
+    origin).  Vibration (eccentricity, air-knife noise, resonances) is filtered out; its
+    envelope fluctuates too much to be a trustworthy sign of instability.
+
+    ``update(w, t)`` takes one sample of the displacements w [m] (NaN = missing) at time
+    t [s].  It low-passes w (two first-order stages of ``smoothing_s``) and, every
+    ``window_s``, samples the filtered displacement per channel (the "mean"); it trips
+    when, over the last ``growth_windows`` intervals, the mean kept its sign and grew
+    in each interval by at least ``min_window_growth``, by ``growth_factor`` in total,
+    without slowing down (last ratio >= first ratio^0.8 and last step >= 1.2 x first
+    step: an exponential keeps its rate and its steps grow, a ramp such as a crossbow
+    appearing keeps its steps and a step response slows), and its size exceeds
+    ``floor_m``.  Independently, any |w| above ``excursion_limit_m`` trips at once.
     """
 
     settings: GuardSettings = field(default_factory=GuardSettings)
@@ -423,8 +433,9 @@ class InstabilityGuard:
         """Forget the windows (time jumped); a latched trip stays."""
         self._window_start = None
         self._last_t = None
-        self._peak = np.zeros(self.n_channels)
-        self._envelopes = deque(maxlen=max(self.settings.growth_windows + 1, 3))
+        self._stage1 = None
+        self._stage2 = None
+        self._means = deque(maxlen=self.settings.growth_windows + 1)
 
     def reset(self) -> None:
         """Clear a latched trip (operator action) and the windows."""
@@ -437,7 +448,7 @@ class InstabilityGuard:
 
     def update(self, w_m, t_s: float) -> GuardTrip | None:
         """Feed one sample; returns the trip when this sample latches one."""
-        w = np.abs(np.asarray(w_m, dtype=float))
+        w = np.asarray(w_m, dtype=float)
         if self._last_t is not None and t_s < self._last_t:
             self.restart()
         self._last_t = t_s
@@ -447,56 +458,54 @@ class InstabilityGuard:
             return None
         valid = np.isfinite(w)
         s = self.settings
-        if np.any(w[valid] > s.excursion_limit_m):
-            ch = int(np.nanargmax(np.where(valid, w, -1.0)))
-            return self._latch(f'channel {ch + 1}: displacement {w[ch] * 1e3:.2f} mm beyond '
+        size = np.where(valid, np.abs(w), 0.0)
+        if np.any(size > s.excursion_limit_m):
+            ch = int(np.argmax(size))
+            return self._latch(f'channel {ch + 1}: displacement {w[ch] * 1e3:+.2f} mm beyond '
                                f'the {s.excursion_limit_m * 1e3:g} mm excursion limit',
                                ch, t_s, w[ch])
-        np.maximum(self._peak, np.where(valid, w, 0.0), out=self._peak)
+        if self._stage1 is None:
+            self._stage1 = np.where(valid, w, 0.0)
+            self._stage2 = self._stage1.copy()
+            self._filter_t = t_s
+        else:
+            a = 1.0 - math.exp(-max(t_s - self._filter_t, 0.0) / s.smoothing_s)
+            self._filter_t = t_s
+            self._stage1 += np.where(valid, a * (w - self._stage1), 0.0)
+            self._stage2 += a * (self._stage1 - self._stage2)
         if t_s - self._window_start >= s.window_s:
-            self._envelopes.append(self._peak.copy())
-            self._peak[:] = 0.0
+            self._means.append(self._stage2.copy())
             self._window_start = t_s
-            return self._check_growth(t_s)
+            return self._check_drift(t_s)
         return None
 
-    def _check_growth(self, t_s: float) -> GuardTrip | None:
+    def _check_drift(self, t_s: float) -> GuardTrip | None:
         s = self.settings
-        if len(self._envelopes) >= 3:
-            env = np.array(list(self._envelopes)[-3:])
-            with np.errstate(divide='ignore', invalid='ignore'):
-                r1, r2 = env[1] / env[0], env[2] / env[1]
-            # growing from a level above the noise, steadily (r1 <= r2 <= r1^3): a
-            # disturbance switched on jumps once from the noise level
-            fast = (r1 >= s.fast_window_growth) & (r2 >= r1) & (r2 <= r1 ** 3) & \
-                (env[1] >= s.floor_m)
-            if np.any(fast):
-                ch = int(np.argmax(np.where(fast, env[2], -1.0)))
-                return self._latch(f'channel {ch + 1}: vibration envelope grew x{r1[ch]:.1f} '
-                                   f'then x{r2[ch]:.1f} in two {s.window_s:g} s windows to '
-                                   f'{env[2, ch] * 1e3:.2f} mm: loop diverging', ch, t_s,
-                                   env[2, ch])
-        if len(self._envelopes) <= s.growth_windows:
+        if len(self._means) <= s.growth_windows:
             return None
-        env = np.array(self._envelopes)  # (n+1, channels)
+        m = np.array(self._means)  # (n+1, channels)
+        same_sign = np.all(np.sign(m) == np.sign(m[-1]), axis=0) & (m[-1] != 0)
+        size = np.abs(m)
         with np.errstate(divide='ignore', invalid='ignore'):
-            ratios = env[1:] / env[:-1]
-        growing = np.all(ratios > s.min_window_growth, axis=0)
-        total = env[-1] / np.where(env[0] > 0, env[0], np.inf)
-        # an unstable loop grows at a steady or rising rate; a disturbance switched on or
-        # a resonance building up grows fastest first and then levels off
-        steady = np.log(ratios[-1]) >= 0.5 * np.log(np.max(ratios, axis=0))
-        hit = growing & (total >= s.growth_factor) & steady & (env[-1] >= s.floor_m)
+            ratios = size[1:] / size[:-1]
+            total = size[-1] / size[0]
+            steady = np.log(ratios[-1]) >= 0.8 * np.log(ratios[0])
+        steps = np.diff(size, axis=0)
+        accelerating = steps[-1] >= 1.2 * steps[0]  # a ramp's steps stay equal
+        hit = same_sign & np.all(ratios >= s.min_window_growth, axis=0) & \
+            (total >= s.growth_factor) & steady & accelerating & (size[-1] >= s.floor_m)
+        hit &= np.all(np.isfinite(m), axis=0)
         if not np.any(hit):
             return None
-        ch = int(np.argmax(np.where(hit, env[-1], -1.0)))
-        rate = math.log(total[ch]) / (s.growth_windows * s.window_s)
-        return self._latch(f'channel {ch + 1}: vibration envelope grew x{total[ch]:.1f} in '
-                           f'{s.growth_windows * s.window_s:g} s (growth rate {rate:.2f} 1/s) '
-                           f'to {env[-1, ch] * 1e3:.2f} mm: loop unstable', ch, t_s,
-                           env[-1, ch])
+        ch = int(np.argmax(np.where(hit, size[-1], -1.0)))
+        span = s.growth_windows * s.window_s
+        rate = math.log(total[ch]) / span
+        return self._latch(f'channel {ch + 1}: strip drifting towards the '
+                           f'{"+z" if m[-1, ch] > 0 else "-z"} magnet, mean displacement '
+                           f'x{total[ch]:.1f} in {span:g} s (growth rate {rate:.2f} 1/s) to '
+                           f'{m[-1, ch] * 1e3:+.2f} mm: loop unstable', ch, t_s, m[-1, ch])
 
-    def _latch(self, reason, ch, t_s, envelope) -> GuardTrip:
+    def _latch(self, reason, ch, t_s, level) -> GuardTrip:
         self.trip = GuardTrip(reason=reason, channel=ch + 1, time_s=float(t_s),
-                              envelope_m=float(envelope))
+                              level_m=float(level))
         return self.trip
