@@ -25,6 +25,9 @@ def test_full_response_equals_sparse_solve():
 
 def test_reduced_matches_full_in_the_control_band():
     res = compliance.run(n_freq=201)
+    # Section 2.5: q = 16 per input, order 2q = 32 per transfer function.
+    red = context.reduced(PARAMS, context.tension_n(600.0))
+    assert red.block_sizes == (16,) * 5 and res['reduced_order'] == 5 * 32
     assert res['max_deviation_below_30_hz_db'] < 0.5
     assert res['within_1_db_up_to_hz'] > 30.0
     np.testing.assert_allclose(res['dc_gain_reduced_m_per_n'], res['dc_gain_full_m_per_n'],

@@ -34,6 +34,12 @@ def test_table2_rows_within_one_percent(modes_result, paper):
     assert sum(r['misprint'] for b in modes_result['tensions'] for r in b['table2']) == 1
 
 
+def test_mesh_matches_table1(modes_result, paper):
+    mesh = modes_result['mesh']
+    assert mesh['elements'] == paper['table1_fe_model']['elements'] == 600
+    assert mesh['nodes'] == paper['table1_fe_model']['nodes'] == 651
+
+
 def test_first_modes_and_shapes(modes_result):
     first = modes_result['tensions'][0]['modes']
     assert (first[0]['nx'], first[0]['my']) == (0, 0)

@@ -13,6 +13,9 @@ from ..params import StripParameters
 from ..stability import dc_gain, det_margin, det_polynomial, k_crit_equal
 from . import context
 
+FIG17_BREAKOUT_600_KGF = (2650.0, 2700.0)
+"""Section 5.2: at 600 kgf with a 5 Hz filter the break-out gains are 'around 2650-2700'."""
+
 
 def run(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
         det_tensions_kgf=context.PAPER_TENSIONS_KGF, k_max: float = 6000.0, n_k: int = 301,
@@ -79,6 +82,9 @@ def run(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
         row['experiment_rel_to_ours'] = ((ex - kc) / kc).tolist()
         table3.append(row)
     out['table3'] = table3
+    kc600 = [r['ours_n_per_m'] for r in table3 if r['tension_kgf'] == 600.0][0]
+    out['fig17'] = {'paper_breakout_n_per_m': list(FIG17_BREAKOUT_600_KGF),
+                    'rel_to_ours': [v / kc600 - 1 for v in FIG17_BREAKOUT_600_KGF]}
     out['k_crit_curve'] = {'tension_kgf': curve_t.tolist(), 'k_crit_n_per_m': curve_k}
     return out
 

@@ -81,7 +81,13 @@ def run(params: StripParameters = StripParameters(), tensions_kgf=context.PAPER_
         raise ValueError(f'n_shapes must be from 1 to n_modes={n_modes}, got {n_shapes}')
     table = context.paper()['table2_natural_frequencies_hz']
     labels = table['labels_as_printed_nx_my']
-    out = {'tensions': [], 'shapes': None}
+    fe = context.model(params)
+    table1 = context.paper()['table1_fe_model']
+    out = {'tensions': [], 'shapes': None,
+           'mesh': {'elements': int(fe.basis.mesh.nelements),
+                    'nodes': int(fe.basis.mesh.nvertices), 'dofs_total': int(fe.basis.N),
+                    'dofs_free': int(fe.n_dof), 'paper_elements': table1['elements'],
+                    'paper_nodes': table1['nodes'], 'paper_total_dof': table1['total_dof']}}
     for kgf in context.progress(tensions_kgf, progress, 'modes'):
         t = context.tension_n(kgf)
         modes, grid, (xs, ys) = fast_modal_analysis(params, t, n_modes)
@@ -111,6 +117,7 @@ def run(params: StripParameters = StripParameters(), tensions_kgf=context.PAPER_
 
 def summary(result: dict) -> dict:
     """The numbers without the shape grids (for --json)."""
-    return {'tensions': [{k: v for k, v in b.items() if k != 'modes'} |
+    return {'mesh': result['mesh'],
+            'tensions': [{k: v for k, v in b.items() if k != 'modes'} |
                          {'frequencies_hz': [m['frequency_hz'] for m in b['modes']]}
                          for b in result['tensions']]}

@@ -70,7 +70,14 @@ def section_modes(res, figs, csvs) -> str:
              'clamped at both rollers, Poisson-restrained prestress). Table 2 lists the modes '
              'the actuator row sees, so each row is paired with the nearest mode whose '
              'largest sensor amplitude is at least 5 % of its peak. Labels (nx, my): nodal '
-             'lines along / across the strip.\n']
+             'lines along / across the strip.\n',
+             f"Mesh (Table 1): {res['mesh']['elements']} elements and "
+             f"{res['mesh']['nodes']} nodes, as the paper's {res['mesh']['paper_elements']} "
+             f"and {res['mesh']['paper_nodes']}; 4 out-of-plane DOFs per node "
+             f"(w, w_x, w_y, w_xy) give {res['mesh']['dofs_total']} DOFs, "
+             f"{res['mesh']['dofs_free']} free, where the paper's 6-DOF shells have "
+             f"{res['mesh']['paper_total_dof']} (the in-plane ones do not enter the "
+             'out-of-plane dynamics of a flat prestressed plate).\n']
     for b in res['tensions']:
         if not b['table2']:
             continue
@@ -168,6 +175,7 @@ def section_dcgain(res, figs, csvs) -> str:
     rel_ex = np.concatenate([r['experiment_rel_to_ours'] for r in res['table3']]) * 100
     lo_ex, hi_ex = rel_ex.min(), rel_ex.max()
     n_below, n_ex = int(np.sum(rel_ex < 0)), rel_ex.size
+    f17, r17 = res['fig17']['paper_breakout_n_per_m'], res['fig17']['rel_to_ours']
     mag = [100 * r['experiment_mean_rel_to_with_magnets'] for r in res['table3']]
     mag_lo, mag_hi = min(mag), max(mag)
     below_all = ('every' if all(
@@ -189,6 +197,9 @@ def section_dcgain(res, figs, csvs) -> str:
               f'{mag_lo:+.0f} to {mag_hi:+.0f} % above it): the measured limits agree better '
               'with the plain model, so on the pilot line the amplifiers or the magnets '
               'must leave less negative stiffness than the ideal i^2/g^2 law gives. '
+              f"Fig. 17's break-out at 600 kgf (5 Hz filter, 'around "
+              f"{f17[0]:.0f}-{f17[1]:.0f}') lies {100 * r17[0]:+.0f} to {100 * r17[1]:+.0f} % "
+              "from our limit, slightly above Table 3's own entry for that case. "
               'The curve '
               f"rises from {cv['k_crit_n_per_m'][0]:.0f} N/m at {cv['tension_kgf'][0]:.0f} kgf "
               f"to {cv['k_crit_n_per_m'][-1]:.0f} N/m at {cv['tension_kgf'][-1]:.0f} kgf, "
