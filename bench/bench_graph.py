@@ -68,6 +68,7 @@ def run_graph(mode: str, seconds: float, fifo: bool, record: bool, tmp: Path) ->
     from diagnostic_msgs.msg import DiagnosticStatus
     from rclpy.experimental import EventsExecutor
     from std_msgs.msg import Float64
+
     from strip_ros_common import qos, topics
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=domain)

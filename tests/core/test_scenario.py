@@ -173,3 +173,17 @@ def test_process_manager_reports_a_child_that_dies(tmp_path):
     with pytest.raises(RuntimeError, match='exited with code 3 while starting'):
         ProcessManager().start(_child(tmp_path, 'dies', 'raise SystemExit(3)'),
                                ready_timeout_s=20)
+
+
+def test_cli_usage_errors_are_one_line_and_exit_2(tmp_path, capsys):
+    from strip_line.cli import main
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('line: {clock: sometimes}\n')
+    assert main(['run', '--config', str(bad), '--no-record']) == 2
+    err = capsys.readouterr().err
+    assert err.count('\n') == 1 and 'line.clock' in err and 'Traceback' not in err
+    assert main(['run', '--scenario', str(tmp_path / 'none.yaml'), '--no-record']) == 2
+    assert 'cannot read scenario' in capsys.readouterr().err
+    assert main(['check-scenario', str(default_scenario_path())]) == 0
+    assert main(['show-config', '--realtime']) == 0
+    assert 'mode: realtime' in capsys.readouterr().out

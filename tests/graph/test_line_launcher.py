@@ -80,3 +80,34 @@ def _alive(pid: int) -> bool:
     except ProcessLookupError:
         return False
     return True
+
+
+def test_ctrl_c_stops_every_node_and_exits_130(ros_env, ros_domain_id, tmp_path):
+    config = tmp_path / 'line.yaml'
+    config.write_text(yaml.safe_dump({'line': {'log_dir': str(tmp_path / 'log'),
+                                               'bag_dir': str(tmp_path / 'bags')}}))
+    proc = subprocess.Popen([STRIP_LINE, 'run', '--config', str(config)], env=ros_env,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=True)
+    probe = Probe(ros_domain_id)
+    try:
+        probe.spin_until(lambda: probe.status and float(probe.status['sim_time_s']) > 0.5,
+                         120.0, 'the line to run')
+        os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C in the terminal does
+        out, _ = proc.communicate(timeout=60.0)
+    finally:
+        probe.close()
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    assert proc.returncode == 130, out
+    assert 'interrupted: stopping the line' in out and 'Traceback' not in out, out
+    pids = yaml.safe_load(next((tmp_path / 'log').glob('*/pids.yaml')).read_text())
+    assert set(pids) >= {'strip_bag_record', 'strip_sim', 'strip_ppf_controller',
+                         'gain_scheduler', 'strip_scenario'}
+    deadline = time.monotonic() + 5.0
+    while time.monotonic() < deadline and any(_alive(p) for p in pids.values()):
+        time.sleep(0.05)
+    assert not any(_alive(p) for p in pids.values()), 'a node outlived the launcher'
+    bag = next((tmp_path / 'bags').iterdir())
+    assert (bag / 'metadata.yaml').exists()  # the recorder closed its bag cleanly
