@@ -8,6 +8,7 @@ docs/controller.md.
 from __future__ import annotations
 
 import math
+import signal
 import sys
 import time
 
@@ -26,6 +27,7 @@ from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 from strip_model.control import ChannelController, ChannelSettings
 
@@ -397,13 +399,18 @@ class PpfControllerNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
+    # SIGINT/SIGTERM end the spin loop between callbacks (a KeyboardInterrupt raised inside
+    # a callback would be reported by the executor as a fatal callback error)
+    stop = []
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.append(True))
     node = None
     try:
         node = PpfControllerNode()
         executor = EventsExecutor()
         executor.add_node(node)
-        while rclpy.ok():
+        while rclpy.ok() and not stop:
             executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
