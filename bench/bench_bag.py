@@ -6,7 +6,7 @@
   the highest rate without loss is the sustained throughput on this machine;
 * CPU of the recorder at the default graph rate (1 kHz: gaps, force command, truth);
 * file size per simulated minute and `analyze` time per recorded minute, on
-  bags/sample (a real graph recording).
+  bags/sample (a real graph recording) and on a synthetic minute at 1 kHz.
 Never fails on speed.  Usage: .venv/bin/python bench/bench_bag.py [--runs N] [--quick]
 """
 
@@ -143,6 +143,22 @@ def bench_analyze(runs):
             'analyze_s_per_recorded_minute': statistics.median(times) / sim_minutes}
 
 
+def bench_analyze_minute(runs):
+    """analyze time of a synthetic 60 s session at 1 kHz (truth + force commands)."""
+    from strip_bag.analyze import analyze
+    from synthetic import write_session_bag
+    times = []
+    with tempfile.TemporaryDirectory() as tmp:
+        write_session_bag(Path(tmp) / 'minute', rate_hz=1000.0, phase_s=30.0)
+        size = sum(f.stat().st_size for f in (Path(tmp) / 'minute').glob('*.mcap'))
+        for _ in range(runs):
+            t0 = time.perf_counter()
+            analyze(Path(tmp) / 'minute', Path(tmp) / 'a', progress=False)
+            times.append(time.perf_counter() - t0)
+    return {'simulated_s': 60.0, 'messages': 120_001, 'file_MB': size / 1e6,
+            'analyze_s_median': statistics.median(times)}
+
+
 def median_dicts(rows):
     keys = [k for k in rows[0] if isinstance(rows[0][k], (int, float))]
     return {k: statistics.median(r[k] for r in rows) for k in keys}
@@ -175,6 +191,7 @@ def main():
                 'note': 'highest tested rate with nothing lost; the Python publisher of '
                         'the test traffic may be the limit, not the recorder'}
     result['sample_bag'] = bench_analyze(runs)
+    result['analyze_synthetic_minute'] = bench_analyze_minute(runs)
     print(json.dumps(result, indent=2))
 
 

@@ -94,4 +94,7 @@ def test_strip_line_session_recorded_completely(tmp_path, ros_env):
     assert len(lines) == 3, text
     assert 'control off (open loop, T=600 kgf)' in lines[0]
     assert 'control on (PPF K=2000 N/m, T=600 kgf)' in lines[1]
-    assert 'T=800 kgf' in lines[2] and '%' in lines[2]
+    assert '% (vs control off' in lines[1]
+    # no open-loop phase at 800 kgf: no reduction claimed for it
+    assert 'tension step to 800 kgf' in lines[2] and 'T=800 kgf' in lines[2]
+    assert '%' not in lines[2]

@@ -18,8 +18,8 @@ Segments shorter than two windows are merged into the previous one, and the star
 of a phase (the transient after a switch: 1 s or one window, at most 30 % of the phase)
 is left out of its statistics and spectra.  Vibration
 reduction of a controlled phase = 1 - RMS / RMS of the open-loop reference phase
-(the latest earlier open-loop phase at the same tension, else any open-loop phase at that
-tension, else the first open-loop phase).
+(the latest earlier open-loop phase at the same tension, else a later one; none at
+another tension: the strip there is another plant).
 """
 
 import csv
@@ -43,6 +43,10 @@ KGF = 9.80665
 CONTROL_ON_N = 1e-3
 TENSION_STEP = 0.02
 GAIN_STEP = 0.01
+RAMP_GAP_S = 2.0
+"""Change points closer than this [s] are one transition (a tension or gain ramp)."""
+GAIN_OFF = 0.05
+"""K_PPF below this fraction of K_crit counts as control off."""
 MAX_PLOT_POINTS = 20_000
 """Raw-sample curves are thinned to about this many points (RMS/peak curves are not)."""
 
@@ -61,6 +65,8 @@ class Phase:
     flatness_m: float = math.nan
     reference: str = ''
     reduction_pct: float = math.nan
+    settled_s: float = math.nan  # statistics start here (after the transition) [s]
+    errors: int = 0  # ERROR status changes inside the phase
 
     @property
     def duration_s(self):
@@ -88,6 +94,7 @@ class Analysis:
     damage: str = ''
     scenario_phases: bool = False
     scenario_events: list = field(default_factory=list)  # [(t_s, text)]
+    scenario_aligned: bool = False  # scenario times are on the stamp axis (lockstep)
     window_s: float = 0.5
     t0_ns: float = 0.0
 
@@ -233,40 +240,69 @@ def _change_points(tw, series, rel):
 
 
 def detect_phases(a: Analysis, window_s, scenario=None):
+    """Phases of the session (see the module docstring), with their statistics."""
     tw = a.tw
     t_end = float(a.t[-1])
     t_start = float(a.t[0])
     control = _control_state(a, tw, window_s)
     tension = _step_series(a.tension, tw)
     gain = _step_series(a.k_ppf, tw)
+    kcrit = _step_series([(t, v) for t, v, label in a.k_crit if 'true' in label]
+                         or [(t, v) for t, v, _ in a.k_crit], tw)
+    # a gain far below the limit is control switched off (the scheduler's way: margin 0.01)
+    with np.errstate(invalid='ignore'):
+        control &= ~(np.isfinite(gain) & np.isfinite(kcrit) & (gain < GAIN_OFF * kcrit))
     faults = sorted(t for t, level, _, msg in a.events if level >= 2 and 'contact' in msg.lower())
-    bounds = set()
+    points = set()
     # the control state is judged over the window ending at tw: it switched half a
     # window earlier
-    bounds.update(tw[1:][np.diff(control.astype(int)) != 0] - 0.5 * window_s)
-    bounds.update(_change_points([p[0] for p in a.tension], [p[1] for p in a.tension],
+    points.update(tw[1:][np.diff(control.astype(int)) != 0] - 0.5 * window_s)
+    points.update(_change_points([p[0] for p in a.tension], [p[1] for p in a.tension],
                                  TENSION_STEP))
-    bounds.update(_change_points([p[0] for p in a.k_ppf], [p[1] for p in a.k_ppf],
+    points.update(_change_points([p[0] for p in a.k_ppf], [p[1] for p in a.k_ppf],
                                  GAIN_STEP))
-    bounds.update(f for f in faults[:1])
-    starts = []
-    for b in [t_start] + sorted(float(b) for b in bounds if t_start < b < t_end):
-        if starts and b - starts[-1][0] < 2 * window_s:
-            continue
-        starts.append((b, ''))
+    points.update(f for f in faults[:1])
+    # change points closer than RAMP_GAP_S form one transition (a ramp of tension or gain)
+    gap = max(RAMP_GAP_S, 2 * window_s)
+    clusters = []
+    for b in sorted(float(b) for b in points if t_start + 2 * window_s < b < t_end):
+        if clusters and b - clusters[-1][1] < gap:
+            clusters[-1][1] = b
+        else:
+            clusters.append([b, b])
+    starts = [[t_start, t_start]] + clusters
+    if a.scenario_aligned:
+        # scenario events are phase starts; a data transition beginning just before or
+        # after one is that event's transition
+        hard = sorted(t for t, _ in a.scenario_events if t_start + 2 * window_s < t < t_end)
+        for c0, c1 in clusters:
+            owner = [h for h in hard if h - 0.5 * gap <= c0 <= h + gap]
+            if not owner:
+                hard.append(c0)
+        starts = [[t_start, t_start]] + [[h, h] for h in sorted(set(hard))]
+        for c0, c1 in clusters:
+            for st in starts:
+                if st[0] - 0.5 * gap <= c0 <= st[0] + gap:
+                    st[1] = max(st[1], c1)
+    starts = [x for i, x in enumerate(starts)
+              if i + 1 == len(starts) or starts[i + 1][0] - x[0] >= 2 * window_s]
     phases = []
-    for i, (s, name) in enumerate(starts):
+    for i, (s, settled) in enumerate(starts):
         e = starts[i + 1][0] if i + 1 < len(starts) else t_end
+        settled = max(settled, s)
+        settled = min(settled, e) + _settle_s(e - min(settled, e), window_s)
         # windows wholly inside the settled part of the phase
-        sel = (tw - window_s >= s + _settle_s(e - s, window_s) - window_s) & (tw < e)
+        sel = (tw - window_s >= settled - window_s) & (tw < e)
         if not sel.any():
             sel = (tw >= s) & (tw < e)
         on = bool(np.mean(control[sel]) > 0.5) if sel.any() else False
-        ph = Phase(name, s, e, on)
+        ph = Phase('', s, e, on)
+        ph.settled_s = settled
         ph.tension_n = float(np.nanmedian(tension[sel])) if sel.any() and np.isfinite(
             tension[sel]).any() else math.nan
         ph.k_ppf = float(np.nanmedian(gain[sel])) if sel.any() and np.isfinite(
             gain[sel]).any() else math.nan
+        ph.errors = sum(1 for t, level, _, _ in a.events if level >= 2 and s <= t < e)
         ph.fault = any(s <= f < e for f in faults) or (faults and faults[0] < s)
         if sel.any():
             ph.rms_m = np.sqrt(np.nanmean(a.rms[sel] ** 2, axis=0))
@@ -277,8 +313,8 @@ def detect_phases(a: Analysis, window_s, scenario=None):
     if a.scenario_events:
         a.scenario_phases = True
         for p in phases:
-            settled = p.start_s + _settle_s(p.duration_s, window_s)
-            before = [text for t, text in a.scenario_events if t <= settled]
+            limit = p.start_s + 1e-6 if a.scenario_aligned else p.settled_s
+            before = [text for t, text in a.scenario_events if t <= limit]
             if before:
                 p.name = f'{before[-1]} ({p.name})'
     elif scenario:
@@ -349,10 +385,9 @@ def _reductions(phases):
         earlier = [p for p in open_loop if p.start_s < ph.start_s
                    and _same_tension(p.tension_n, ph.tension_n)]
         same = [p for p in open_loop if _same_tension(p.tension_n, ph.tension_n)]
-        ref = earlier[-1] if earlier else same[0] if same else (open_loop[0] if open_loop
-                                                                  else None)
+        ref = earlier[-1] if earlier else same[0] if same else None
         if ref is None:
-            continue
+            continue  # the strip at another tension is another plant: no comparison
         ph.reference = ref.name
         ref_rms = float(np.sqrt(np.nanmean(ref.rms_m ** 2)))
         rms = float(np.sqrt(np.nanmean(ph.rms_m ** 2)))
@@ -509,7 +544,8 @@ def _align_scenario(events, a):
     """
     if not events:
         return []
-    offset = a.t0_ns * 1e-9 if a.t0_ns < 1e15 else 0.0
+    a.scenario_aligned = a.t0_ns < 1e15
+    offset = a.t0_ns * 1e-9 if a.scenario_aligned else 0.0
     return [(t - offset, text) for t, text in events]
 
 
@@ -534,16 +570,16 @@ def summary_table(a: Analysis) -> str:
     """The per-phase summary as a Markdown table."""
     lines = ['| # | phase | start [s] | duration [s] | tension [kgf] | K_PPF [N/m] | '
              'vibration RMS [mm] (max ch.) | peak [mm] | flatness error [mm] | '
-             'reduction vs reference |',
-             '|---|---|---|---|---|---|---|---|---|---|']
+             'reduction vs reference | errors |',
+             '|---|---|---|---|---|---|---|---|---|---|---|']
     for i, p in enumerate(a.phases, 1):
         red = (f'{p.reduction_pct:.1f} % (vs {p.reference})' if np.isfinite(p.reduction_pct)
                else '-')
         lines.append(
             f'| {i} | {p.name} | {p.start_s:.2f} | {p.duration_s:.2f} | '
-            f'{_fmt(p.tension_n / KGF, 0)} | {_fmt(p.k_ppf if p.control else 0.0, 0)} | '
+            f'{_fmt(p.tension_n / KGF, 0)} | {_fmt(p.k_ppf, 0)} | '
             f'{_fmt(np.nanmax(p.rms_m) * 1e3, 3)} | {_fmt(np.nanmax(p.peak_m) * 1e3, 3)} | '
-            f'{_fmt(p.flatness_m * 1e3, 3)} | {red} |')
+            f'{_fmt(p.flatness_m * 1e3, 3)} | {red} | {p.errors or "-"} |')
     return '\n'.join(lines)
 
 
@@ -599,6 +635,7 @@ def _write_csv(a, out):
 
 
 def _shade(ax, a):
+    ax.set_xlim(float(a.t[0]), float(a.t[-1]))
     for t, _ in a.scenario_events:
         ax.axvline(t, color='tab:blue', lw=0.6, ls='--', alpha=0.5)
     for i, p in enumerate(a.phases):
@@ -650,7 +687,7 @@ def _plots(a, out):
     f_max = min(50.0, 0.5 / a.dt)
     shown = []
     for label, p, color in sets:
-        sel = (a.t >= p.start_s + _settle_s(p.duration_s, a.window_s)) & (a.t <= p.end_s)
+        sel = (a.t >= p.settled_s) & (a.t <= p.end_s)
         f, psd = welch_psd(a.w[sel], a.dt)
         if f is None:
             continue
@@ -746,8 +783,9 @@ def _write_report(a, bag, rec, out, plots, summary, window_s):
     lines += ['', '## Summary per phase', '', summary, '',
               'Vibration RMS: displacement minus its window mean, RMS over the settled part '
               'of the phase (its first second, at most 30 %, skipped), largest channel. '
-              'Reduction: 1 - RMS/RMS of the open-loop reference phase (mean square over '
-              'channels).', '',
+              'Reduction: 1 - RMS/RMS of the open-loop reference phase at the same tension '
+              '(mean square over channels). Errors: ERROR status changes in the phase '
+              '(see the events below).', '',
               '## Plots', '']
     for p in plots:
         lines += [f'![{p.stem}]({p.name})', '']
