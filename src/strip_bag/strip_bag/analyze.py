@@ -11,15 +11,13 @@ Signals (all on the sample-time axis of the gap stamps, see series.time_map):
   (plant status / schedule), faults and contact events (status level >= WARN).
 
 Phases: change points of the recorded data: control on/off (force commands above 1 mN
-in a window), K_PPF changes (> 1 %), tension steps (> 2 %), and contact-fault onsets.  A
-scenario stored in the recording only names them (in order when the counts match, else
-by its cumulative durations), since its clock may be offset or scaled.
-Segments shorter than two windows are merged into the previous one, and the start
-of a phase (the transient after a switch: 1 s or one window, at most 30 % of the phase)
-is left out of its statistics and spectra.  Vibration
-reduction of a controlled phase = 1 - RMS / RMS of the open-loop reference phase
-(the latest earlier open-loop phase at the same tension, else a later one; none at
-another tension: the strip there is another plant).
+in more than half a window, and K_PPF at least 5 % of K_crit), K_PPF changes (> 1 %),
+tension steps (> 2 %), the first contact fault.  Change points closer than 2 s form one
+transition (a ramp); the phase's statistics and spectra start after it plus 1 s (one
+window if longer, at most 30 % of the phase).  With simulated-time stamps (lockstep) the
+scenario's events also start phases and name them; otherwise the scenario only names
+them.  Vibration reduction of a controlled phase = 1 - RMS / RMS of the open-loop phase
+at the same tension (the latest earlier one, else a later one; none at another tension).
 """
 
 import csv
