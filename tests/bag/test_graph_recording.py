@@ -62,7 +62,10 @@ def test_strip_line_session_recorded_completely(tmp_path, ros_env):
     # re-sends an unanswered gap sample, not its truth)
     truth = np.unique(stamps['/strip/displacement_true'])
     assert truth[0] - gaps[0] <= 100_000_000
-    assert set(truth) == set(gaps[gaps >= truth[0]])
+    # (the plant publishes the gaps of a sample before its truth: at the stop the newest
+    # sample may lack its truth)
+    assert set(truth) == set(gaps[(gaps >= truth[0]) & (gaps < gaps[-1])]) | (
+        {gaps[-1]} & set(truth))
     answered = set(np.unique(stamps['/strip/force_command']))
     assert len(set(gaps) - answered) <= 1  # the newest sample may be unanswered at the stop
 
