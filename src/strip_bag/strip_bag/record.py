@@ -30,8 +30,9 @@ from strip_ros_common import qos as graph_qos
 from strip_ros_common import topics as graph_topics
 
 ALWAYS = ('/diagnostics', '/rosout', '/parameter_events', '/clock')
-SUBSCRIPTION_DEPTH = 1000
-"""Deep enough to ride out a writer-thread or GIL stall of a second at 1 kHz."""
+SUBSCRIPTION_DEPTH = 10000
+"""Keep-last depth of every subscription: rides out a stall of the recorder process of
+up to 10 s at 1 kHz (a few MB at most) before DDS overwrites unread samples."""
 
 
 def known_topics() -> dict:
