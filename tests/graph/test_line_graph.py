@@ -28,7 +28,8 @@ def line(module_ros_env, tmp_path_factory):
             'strip_sim': ('strip_sim', {'mode': 'lockstep', 'lockstep.startup_timeout_s': 60.0,
                                         'status_period_s': 0.2, 'publish.truth_every': 5}),
             'strip_ppf_controller': ('strip_ppf_controller', {
-                'use_sim_time': True, 'channels': [1, 2, 3, 4, 5], 'k_ppf': 0.0,
+                'use_sim_time': True, 'channels': [1, 2, 3, 4, 5], 'input_timeout_s': 2.0,
+                'k_ppf': 0.0,
                 'k_int': 0.0}),
         })
         g.probe.wait_sim(0.5, timeout_s=90.0)
@@ -95,7 +96,7 @@ def test_ppf_at_0_8_kcrit_damps_the_5_hz_vibration_as_the_model_predicts(line):
     off = sine_amplitude(t, z, 5.0)
     _control(line, 0.8 * kc, 0.0)
     line.probe.run_for(3.0)
-    t, z = line.probe.run_for(2.0)
+    t, z = line.probe.clean_window(2.0)
     on = sine_amplitude(t, z, 5.0)
     ratio, open_loop = predicted_ratio(0.8 * kc)
     np.testing.assert_allclose(off, open_loop, rtol=0.05)  # the plant is the model

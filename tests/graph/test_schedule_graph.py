@@ -31,7 +31,8 @@ def line(module_ros_env, tmp_path_factory):
                 'publish.truth_every': 5, 'actuator_model': 'electromagnet',
                 'bias_current_a': BIAS_A}),
             'strip_ppf_controller': ('strip_ppf_controller', {
-                'use_sim_time': True, 'channels': [1, 2, 3, 4, 5], 'k_int': 0.0}),
+                'use_sim_time': True, 'channels': [1, 2, 3, 4, 5], 'input_timeout_s': 2.0,
+                'k_int': 0.0}),
             'gain_scheduler': ('gain_scheduler', {
                 'use_sim_time': True, 'controller_nodes': ['/strip_ppf_controller'],
                 'rise_hold_s': 0.0, 'rise_rate_n_per_m_s': 1e6, 'rise_deadband_n': 0.0,

@@ -173,6 +173,10 @@ def node_specs(cfg: dict, clock: str, scenario_file: str) -> list[NodeSpec]:
     plant['lockstep.channels'] = channels
     specs = [NodeSpec('strip_sim', 'strip_sim', 'strip_sim', plant)]
     ctrl = dict(params.get('strip_ppf_controller', {}), use_sim_time=sim_time)
+    if clock == 'lockstep':
+        # The controller judges its input timeout on the wall clock; in lockstep a stall
+        # of the machine is not a dead plant (the plant waits), so allow a longer one.
+        ctrl.setdefault('input_timeout_s', 1.0)
     if line['controllers'] == 'single':
         names = ['strip_ppf_controller']
         specs.append(NodeSpec('strip_ppf_controller', 'strip_ppf_controller', names[0],
