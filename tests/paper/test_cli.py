@@ -14,9 +14,8 @@ FIGURES = ('fig05_mode_shapes.png', 'fig_table2_frequencies.png', 'fig06_08_comp
            'fig_discrete_ppf.png', 'fig_discrete_integral.png')
 
 
-def test_report_end_to_end(tmp_path, capsys):
-    out = tmp_path / 'report'
-    assert cli.main(['report', '--out', str(out), '--no-progress']) == 0
+def test_report_end_to_end(paper_report):
+    out, _ = paper_report  # `strip-analyze report --out DIR` run once per session
     text = (out / 'report.md').read_text()
     for n in range(1, 8):
         assert f'## {n}. ' in text
@@ -30,7 +29,6 @@ def test_report_end_to_end(tmp_path, capsys):
     results = json.loads((out / 'results.json').read_text())
     assert set(results) >= {'modes', 'compliance', 'dc-gain', 'root-locus', 'threshold',
                             'vibration', 'discrete', 'timings_s'}
-    assert 'wrote' in capsys.readouterr().out
 
 
 def test_subcommand_json(capsys):

@@ -23,8 +23,17 @@ def test_full_response_equals_sparse_solve():
     np.testing.assert_allclose(ours, ref, rtol=1e-7, atol=1e-9 * np.abs(ref).max())
 
 
-def test_reduced_matches_full_in_the_control_band():
-    res = compliance.run(n_freq=201)
+def test_reduced_column_equals_transfer():
+    t = context.tension_n(600.0)
+    red = context.reduced(PARAMS, t)
+    freqs = [0.0, 9.8, 41.0]
+    col = compliance.reduced_column(red, freqs, t, 2)
+    ref = np.array([red.transfer(2j * np.pi * f, t)[:, 2] for f in freqs])
+    np.testing.assert_allclose(col, ref, rtol=1e-12)
+
+
+def test_reduced_matches_full_in_the_control_band(paper_report):
+    res = paper_report[1]['compliance']
     # Section 2.5: q = 16 per input, order 2q = 32 per transfer function.
     red = context.reduced(PARAMS, context.tension_n(600.0))
     assert red.block_sizes == (16,) * 5 and res['reduced_order'] == 5 * 32
@@ -48,8 +57,8 @@ def test_modal_plant_is_a_similarity_transform():
 
 
 @pytest.fixture(scope='module')
-def locus():
-    return closedloop.run_root_locus(n_k=20, check_filters_hz=(1.0, 10.0, 30.0))
+def locus(paper_report):
+    return paper_report[1]['root-locus']
 
 
 def test_root_locus_crossing_matches_paper(locus):
@@ -82,8 +91,9 @@ def test_root_locus_starts_at_open_loop_poles(locus):
     np.testing.assert_allclose(slow, np.sort(-10.0 * np.linalg.eigvalsh(g)), rtol=1e-4)
 
 
-def test_threshold_slope_and_units():
-    res = closedloop.run_threshold(kint_values=(0.0, 38.5, 77.0), other_filters_hz=())
+def test_threshold_slope_and_units(paper_report):
+    res = paper_report[1]['threshold']
+    assert res['kint'][0] == 0.0 and res['kint'][-1] == 77.0
     p = res['paper']
     assert res['slope_si'] == pytest.approx(p['slope'], rel=FIG11_SLOPE_RTOL)
     assert res['slope_si'] == pytest.approx(p['slope_implied_by_endpoints'], rel=0.03)
@@ -92,7 +102,8 @@ def test_threshold_slope_and_units():
     assert th[-1] == pytest.approx(p['k_at_77'], rel=FIG_GAIN_RTOL)
     assert res['readings']['si']['fit']['max_residual'] < 1e-3
     # Read in N/(mm s) the integrator alone destabilizes the strip: not the paper's unit.
-    assert res['readings']['mm']['thresholds_n_per_m'][1:] == [None, None]
+    mm = res['readings']['mm']['thresholds_n_per_m']
+    assert mm[0] is not None and all(v is None for v in mm[1:])
     limit = res['integral_only_limit_si']
     assert 77.0 * 10 < limit < 10.0 * 1000  # SI K_int = 77 is far inside; 10 N/(mm s) is out
 

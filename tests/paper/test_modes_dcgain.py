@@ -9,18 +9,20 @@ from strip_model import modal
 
 
 @pytest.fixture(scope='module')
-def modes_result():
-    return modes.run(tensions_kgf=(600.0, 800.0, 1300.0), n_modes=20)
+def modes_result(paper_report):
+    return paper_report[1]['modes']
 
 
 @pytest.fixture(scope='module')
-def dc_result():
-    return dcgain.run(n_k=61, n_curve=5)
+def dc_result(paper_report):
+    return paper_report[1]['dc-gain']
 
 
 def test_table2_rows_within_one_percent(modes_result, paper):
     table = paper['table2_natural_frequencies_hz']
-    for block in modes_result['tensions']:
+    blocks = [b for b in modes_result['tensions'] if b['table2']]
+    assert [b['tension_kgf'] for b in blocks] == [600.0, 800.0, 1300.0]
+    for block in blocks:
         key = f"{block['tension_kgf']:.0f}_kgf"
         rows = block['table2']
         assert [r['paper_hz'] for r in rows] == table[key]
@@ -31,7 +33,7 @@ def test_table2_rows_within_one_percent(modes_result, paper):
                 continue
             assert abs(r['rel_error']) < 0.01, (key, r)
             assert r['visibility'] >= 0.05
-    assert sum(r['misprint'] for b in modes_result['tensions'] for r in b['table2']) == 1
+    assert sum(r['misprint'] for b in blocks for r in b['table2']) == 1
 
 
 def test_mesh_matches_table1(modes_result, paper):
@@ -41,7 +43,7 @@ def test_mesh_matches_table1(modes_result, paper):
 
 
 def test_first_modes_and_shapes(modes_result):
-    first = modes_result['tensions'][0]['modes']
+    first = [b for b in modes_result['tensions'] if b['tension_kgf'] == 600.0][0]['modes']
     assert (first[0]['nx'], first[0]['my']) == (0, 0)
     assert (first[1]['nx'], first[1]['my']) == (1, 0)
     freqs = [m['frequency_hz'] for m in first]

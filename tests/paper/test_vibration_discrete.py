@@ -7,17 +7,26 @@ from strip_model.paper import discrete, vibration
 
 
 @pytest.fixture(scope='module')
-def vib():
-    return vibration.run(filters_hz=(1.0, 5.0, 20.0), n_ratio=11, ratio_max=0.99,
-                         checks=((5.0, 0.5),))
+def vib(paper_report):
+    return paper_report[1]['vibration']
 
 
 def test_time_simulation_agrees_with_frequency_response(vib):
-    (check,) = vib['time_checks']
-    assert abs(check['rel_difference']) < 0.03
-    # The simulation is the sampled loop: its own frequency response, to round-off.
+    assert len(vib['time_checks']) >= 3
+    for check in vib['time_checks']:
+        assert abs(check['rel_difference']) < 0.03
+        # The simulation is the sampled loop: its own frequency response, to round-off.
+        assert abs(check['rel_difference_to_sampled']) < 1e-6
+        np.testing.assert_allclose(check['simulated_m'], check['frequency_response_m'],
+                                   rtol=0.03)
+
+
+def test_small_time_simulation_direct():
+    res = vibration.run(filters_hz=(5.0,), n_ratio=3, checks=((5.0, 0.3),),
+                        check_entry='actuator_1')
+    (check,) = res['time_checks']
+    assert check['entry'] == 'actuator_1'
     assert abs(check['rel_difference_to_sampled']) < 1e-6
-    np.testing.assert_allclose(check['simulated_m'], check['frequency_response_m'], rtol=0.03)
 
 
 def test_fig14_ordering(vib):
@@ -36,8 +45,9 @@ def test_fig14_ordering(vib):
     assert all(v > 0 for v in vib['open_loop_max_m'].values())
 
 
-def test_eq65_printed_gain_and_sampled_limits():
-    res = discrete.run(filters_hz=(5.0,), n_freq=50)
+def test_eq65_printed_gain_and_sampled_limits(paper_report):
+    res = paper_report[1]['discrete']
+    assert res['ppf'][0]['filter_hz'] == 5.0 and res['dt_s'] == 1e-3
     find = res['ppf'][0]['eq65_finding']
     assert find['printed_dc_gain'] == pytest.approx(978.17, rel=1e-3)
     forms = {f['form']: f for f in res['ppf'][0]['forms']}

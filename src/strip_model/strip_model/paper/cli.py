@@ -79,6 +79,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--out', type=Path, default=Path('paper-report'),
                    help='output folder (default ./paper-report)')
     p.add_argument('--json', action='store_true', help='print the summary as JSON')
+    p.add_argument('--full-json', action='store_true',
+                   help='also write results-full.json with every curve (a few MB)')
     p.add_argument('--no-progress', action='store_true', help='no progress bars on stderr')
     out_help = "also write this part's figures and CSV into DIR"
 
@@ -249,7 +251,8 @@ def main(argv=None) -> int:
             start = time.monotonic()
             summaries = report.run_all(
                 params, args.out, progress=progress, options=REPORT_OPTIONS,
-                log=None if args.json else (lambda m: print(m, file=sys.stderr)))
+                log=None if args.json else (lambda m: print(m, file=sys.stderr)),
+                full_json=args.full_json)
             if args.json:
                 print(json.dumps(summaries, indent=1, default=_json_default))
             else:

@@ -90,7 +90,7 @@ def run_root_locus(params: StripParameters = StripParameters(), tension_kgf: flo
     loci = []
     for k in context.progress(ks, progress, 'root locus'):
         ev = np.linalg.eigvals(context.closed_loop(a, b, c, k, wf, k_int_si).a)
-        loci.append(ev[np.abs(ev) < 400.0])  # PPF poles and the slow strip modes
+        loci.append(ev[np.abs(ev) < 160.0])  # PPF poles and the slow strip modes
     pole_ppf = -context.XI_F * wf + 1j * wf * np.sqrt(1 - context.XI_F ** 2)
     checks = []
     for f in context.progress(check_filters_hz, progress, 'crossing vs w_f'):

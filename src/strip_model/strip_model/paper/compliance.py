@@ -28,10 +28,11 @@ def full_modal_basis(params: StripParameters, tension_n: float):
     """
     fe = context.model(params)
     lower = np.linalg.cholesky(fe.mass.toarray())
-    half = sla.solve_triangular(lower, fe.stiffness(tension_n).toarray(), lower=True)
-    sym = sla.solve_triangular(lower, half.T, lower=True)
+    half = sla.solve_triangular(lower, fe.stiffness(tension_n).toarray(), lower=True,
+                                check_finite=False)
+    sym = sla.solve_triangular(lower, half.T, lower=True, check_finite=False)
     sym = 0.5 * (sym + sym.T)
-    lam, psi = sla.eigh(sym, driver='evr')
+    lam, psi = sla.eigh(sym, driver='evr', check_finite=False)
     c_phi = sla.solve_triangular(lower, fe.outputs.T, lower=True).T @ psi
     return lam, c_phi
 
@@ -49,6 +50,17 @@ def full_response(params: StripParameters, freqs_hz, tension_n: float,
     return out
 
 
+def reduced_column(red, freqs_hz, tension_n: float, j: int) -> np.ndarray:
+    """Column j of the reduced G(j 2 pi f) [m/N] (eq. 20): block j alone, (n_freq, 5)."""
+    m, k = red.masses[j], red.stiffness(j, tension_n)
+    d = red.damping(j, tension_n)
+    out = np.empty((len(freqs_hz), red.n_outputs), dtype=complex)
+    for i, f in enumerate(freqs_hz):
+        s = 2j * np.pi * f
+        out[i] = red.outputs[j] @ np.linalg.solve(m * s * s + d * s + k, red.inputs[j])
+    return out
+
+
 def run(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
         f_max_hz: float = 50.0, n_freq: int = 1001, input_index: int = 0, q: int = 16,
         beta: float = DEFAULT_BETA, progress: bool = False) -> dict:
@@ -63,8 +75,7 @@ def run(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
     freqs = np.linspace(0.0, f_max_hz, n_freq)
     full = full_response(params, freqs, t, beta, inputs=[input_index])[:, :, 0]
     red = context.reduced(params, t, q=q, beta=beta)
-    h_red = np.array([red.transfer(2j * np.pi * f, t)[:, input_index]
-                      for f in context.progress(freqs, progress, 'reduced response')])
+    h_red = reduced_column(red, freqs, t, input_index)
     db_full = 20 * np.log10(np.abs(full))
     db_red = 20 * np.log10(np.abs(h_red))
     dev = np.abs(db_red - db_full)
@@ -82,7 +93,7 @@ def run(params: StripParameters = StripParameters(), tension_kgf: float = 600.0,
         if qq < 1:
             continue
         rq = context.reduced(params, t, q=qq, beta=beta)
-        hq = np.array([rq.transfer(2j * np.pi * f, t)[:, input_index] for f in freqs])
+        hq = reduced_column(rq, freqs, t, input_index)
         dq = np.abs(20 * np.log10(np.abs(hq)) - db_full)
         q_check.append({'q': qq, 'max_deviation_db': float(dq.max()),
                         'max_deviation_below_30_hz_db': float(dq[freqs <= 30.0].max())})

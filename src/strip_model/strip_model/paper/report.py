@@ -512,8 +512,9 @@ Contents: {contents}
 
 
 def run_all(params: StripParameters, out: Path, progress: bool = False, options=None,
-            log=None) -> dict:
-    """Run every part, write figures, CSV, results.json and report.md into out."""
+            log=None, full_json: bool = False) -> dict:
+    """Run every part, write figures, CSV, results.json and report.md into out; with
+    full_json also results-full.json, every part's complete result (all curves)."""
     options = options or {}
     out.mkdir(parents=True, exist_ok=True)
     start = time.monotonic()
@@ -542,6 +543,8 @@ def run_all(params: StripParameters, out: Path, progress: bool = False, options=
     summaries = {name: PARTS[name].summary(r) for name, r in results.items()}
     summaries['timings_s'] = timings | {'total': seconds}
     (out / 'results.json').write_text(json.dumps(summaries, indent=1, default=_json_default))
+    if full_json:
+        (out / 'results-full.json').write_text(json.dumps(results, default=_json_default))
     return summaries
 
 
