@@ -51,7 +51,7 @@ from strip_ros_common import qos, topics
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
 ACTUATOR_MODELS = ('ideal', 'electromagnet')
-REQUEST_TIMEOUT_S = 1.0  # wall time before an unanswered parameter request is re-sent
+REQUEST_TIMEOUT_S = 3.0  # wall time before an unanswered parameter request is re-sent
 
 # name: (default, description, (low, high) or None, read_only)
 PARAMETERS = {
@@ -203,6 +203,7 @@ class GainSchedulerNode(Node):
         self._published = None
         self._problems: dict[str, str] = {}
         self._rejected_tensions = 0
+        self._ticks = 0
         self._guard_samples = 0
         if self._values['precompute_step_n'] > 0:
             step = self._values['precompute_step_n']
@@ -350,6 +351,7 @@ class GainSchedulerNode(Node):
 
     # --- periodic work -----------------------------------------------------------------
     def _tick(self) -> None:
+        self._ticks += 1
         before = self.schedule.k_applied
         still = []
         for job in self._jobs:
