@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The main job. Bootstraps .venv/ first. Extra arguments go to the command.
+# The main job: the whole line on its default scenario, recorded to bags/.
+# Bootstraps .venv/ first. Extra arguments go to `strip-line run` (see docs/line.md).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 "$root/scripts/bootstrap.sh"
 cd "$root"
-exec "$root/.venv/bin/strip-model" summary "$@"
+exec "$root/.venv/bin/strip-line" run "$@"

@@ -26,4 +26,12 @@ PYTHONWARNINGS=ignore "$venv/bin/python" -m pip install -q --disable-pip-version
 args=()
 for p in "${present[@]}"; do args+=(-e "$root/src/$p"); done
 [ ${#args[@]} -eq 0 ] || PYTHONWARNINGS=ignore "$venv/bin/python" -m pip install -q --disable-pip-version-check --no-deps --no-build-isolation "${args[@]}"
+# setup.cfg sends console scripts to <prefix>/lib/<pkg>/ (the layout `ros2 run` uses);
+# link them into .venv/bin so that they are on the venv's PATH as well.
+for p in "${present[@]}"; do
+  [ -d "$venv/lib/$p" ] || continue
+  for exe in "$venv/lib/$p"/*; do
+    [ -f "$exe" ] && [ -x "$exe" ] && ln -sf "$exe" "$venv/bin/$(basename "$exe")"
+  done
+done
 echo "$want" > "$stamp"
