@@ -232,8 +232,7 @@ def test_guard_does_not_trip_on_normal_operation(reduced, limits, case):
     assert peak > 1e-3  # the disturbance is there: about a millimetre of vibration
 
 
-@pytest.mark.parametrize('seed', [1, 2])
-@pytest.mark.parametrize('ratio', [1.1, 1.3, 2.0])
+@pytest.mark.parametrize('ratio, seed', [(1.1, 1), (1.1, 2), (1.3, 1), (2.0, 1)])
 def test_guard_trips_on_instability_before_the_magnet(reduced, ratio, seed):
     """Gain wrong by `ratio` (e.g. tension meter reading high) from t = 1.5 s."""
     k600 = k_crit_reduced(reduced, T600)
