@@ -5,6 +5,9 @@ set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 "$root/scripts/bootstrap.sh" || exit 1
 cd "$root"
+# Many small processes on few cores: one BLAS thread each (multi-threaded OpenBLAS
+# slows small eigenproblems several-fold when the cores are busy).
+export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 "$root/.venv/bin/python" -m pytest "$@"
 rc=$?
 if [ "$rc" -eq 5 ]; then echo "test.sh: pytest collected no tests" >&2; exit 1; fi
