@@ -5,6 +5,12 @@ The plant has the electromagnet pair with a 0.53 A bias: k_neg = 374 N/m, so its
 limit at 600 kgf is K_crit - k_neg = 2126 N/m, 15 % below the 2500 N/m of the ideal
 model the scheduler is told.  At margin 0.8 the loop is still stable (2000 N/m); at
 margin 0.95 (2375 N/m) it diverges and the guard must stop it before contact.
+
+The guard's excursion limit is set to 4 mm here (default 6 mm): on a loaded machine the
+divergence was irregular, the growth test did not trip, and after the 6 mm excursion
+trip the strip's speed and the magnets' negative stiffness (2.5 times its central value
+at 6 mm, 2 k_m i_b^2 (1/g_top^3 + 1/g_bot^3)) carried it onto the magnet 0.1 s after the
+cut.  With magnets the limit must leave room to stop.
 """
 
 import numpy as np
@@ -37,7 +43,8 @@ def line(module_ros_env, tmp_path_factory):
                 'use_sim_time': True, 'controller_nodes': ['/strip_ppf_controller'],
                 'rise_hold_s': 0.0, 'rise_rate_n_per_m_s': 1e6, 'rise_deadband_n': 0.0,
                 'actuator_model': 'ideal', 'magnet_negative_stiffness_n_per_m': 0.0,
-                'tension_min_n': 400 * KGF, 'tension_max_n': 1500 * KGF}),
+                'tension_min_n': 400 * KGF, 'tension_max_n': 1500 * KGF,
+                'guard_excursion_limit_m': 0.004}),
         })
         g.events = []
         g.schedule = {}
