@@ -10,6 +10,7 @@ and counted; ``fail_on_rejected`` makes the node exit with code 3 at the end.
 
 from __future__ import annotations
 
+import signal
 import sys
 import time
 
@@ -21,6 +22,7 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
+from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Float64
 
 from strip_ros_common import qos, topics
@@ -165,14 +167,17 @@ def _coerce(value, ptype):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
+    stop = []  # SIGINT/SIGTERM end the loop between callbacks
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.append(True))
     node = None
     code = 0
     try:
         node = ScenarioNode()
         executor = EventsExecutor()
         executor.add_node(node)
-        while rclpy.ok() and not node.done:
+        while rclpy.ok() and not node.done and not stop:
             executor.spin_once(timeout_sec=0.005)
             node.tick()
         if node.done and node.fail_on_rejected and node.rejected:

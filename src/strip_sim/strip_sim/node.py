@@ -16,6 +16,7 @@ topics, the two clocks.  The node runs its own loop instead of a timer:
 from __future__ import annotations
 
 import math
+import signal
 import sys
 import time
 
@@ -33,6 +34,7 @@ from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
@@ -513,13 +515,18 @@ class StripSimNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
+    # SIGINT/SIGTERM end the loop between callbacks (a KeyboardInterrupt raised inside a
+    # callback would be reported by the executor as a fatal callback error)
+    stop = []
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.append(True))
     node = None
     try:
         node = StripSimNode()
         executor = EventsExecutor()
         executor.add_node(node)
-        node.run(executor)
+        node.run(executor, lambda: not stop)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ValueError, ParameterException) as exc:  # bad configuration: one line, exit 2
