@@ -280,7 +280,8 @@ def test_guard_drift_detector_on_synthetic_signals():
     guard = InstabilityGuard()
     trips = [guard.update([d + v, 0, 0, 0, 0], tk) for tk, d, v in zip(t, drift, vibration)]
     first = next(k for k, tr in enumerate(trips) if tr is not None)
-    assert 'drifting towards the +z magnet' in trips[first].reason
+    assert 'low-frequency displacement grew' in trips[first].reason
+    assert '(now +' in trips[first].reason
     assert drift[first] < 1.5e-3
     # a crossbow appearing as a ramp, a step and growing vibration without drift do not trip
     for signal in (np.clip(t - 1.0, 0, 2.0) * 1.5e-3 + vibration,

@@ -93,10 +93,10 @@ PARAMETERS = {
     'guard_enabled': (True, 'run the instability guard on /strip/gaps', None, False),
     'guard_window_s': (0.2, "interval [s] between the guard's drift checks", (0.01, 10.0),
                        False),
-    'guard_smoothing_s': (0.15, 'time constant [s] of the two-pole low-pass that removes '
+    'guard_smoothing_s': (0.1, 'time constant [s] of the two-pole low-pass that removes '
                           'the vibration before the drift test', (0.001, 10.0), False),
-    'guard_growth_windows': (5, 'consecutive windows of growing mean displacement that trip '
-                             'the guard', (2, 50), False),
+    'guard_growth_windows': (4, 'consecutive windows of growing low-frequency displacement '
+                             'that trip the guard', (2, 50), False),
     'guard_min_window_growth': (1.1, 'least growth of the mean per window [-]',
                                 (1.001, 100.0), False),
     'guard_growth_factor': (1.6, 'least total growth over those windows [-]', (1.001, 1000.0),

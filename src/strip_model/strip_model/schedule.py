@@ -360,8 +360,8 @@ class GuardSettings:
     """Instability guard thresholds (SI units).
 
     ``window_s``: interval [s] at which the drift is checked; ``smoothing_s``: time
-    constant [s] of the two-pole low-pass that removes the vibration from w (1 Hz: the
-    5 Hz eccentricity and the strip modes, 7 Hz and up, are attenuated 20-50 times);
+    constant [s] of the two-pole low-pass that removes the vibration from w (1.6 Hz: the
+    5 Hz eccentricity and the strip modes, 7 Hz and up, are attenuated 10-30 times);
     ``growth_windows``: consecutive growing windows needed; ``min_window_growth``: each
     window mean at least this factor above the previous; ``growth_factor``: total growth
     over those windows; ``floor_m``: a drift below this never trips (noise, crossbow
@@ -371,8 +371,8 @@ class GuardSettings:
     """
 
     window_s: float = 0.2
-    smoothing_s: float = 0.15
-    growth_windows: int = 5
+    smoothing_s: float = 0.1
+    growth_windows: int = 4
     min_window_growth: float = 1.1
     growth_factor: float = 1.6
     floor_m: float = 0.5e-3
@@ -413,9 +413,10 @@ class InstabilityGuard:
 
     ``update(w, t)`` takes one sample of the displacements w [m] (NaN = missing) at time
     t [s].  It low-passes w (two first-order stages of ``smoothing_s``) and, every
-    ``window_s``, samples the filtered displacement per channel (the "mean"); it trips
-    when, over the last ``growth_windows`` intervals, the mean kept its sign and grew
-    in each interval by at least ``min_window_growth``, by ``growth_factor`` in total,
+    ``window_s``, takes the peak of |filtered displacement| per channel (a drift, or a
+    slow oscillation of the integral loop); it trips when, over the last
+    ``growth_windows`` intervals, that peak grew in each interval by at least
+    ``min_window_growth``, by ``growth_factor`` in total,
     without slowing down (last ratio >= first ratio^0.8 and last step >= 1.2 x first
     step: an exponential keeps its rate and its steps grow, a ramp such as a crossbow
     appearing keeps its steps and a step response slows), and its size exceeds
@@ -435,6 +436,8 @@ class InstabilityGuard:
         self._last_t = None
         self._stage1 = None
         self._stage2 = None
+        self._peak = np.zeros(self.n_channels)
+        self._signs = deque(maxlen=1)
         self._means = deque(maxlen=self.settings.growth_windows + 1)
 
     def reset(self) -> None:
@@ -473,8 +476,11 @@ class InstabilityGuard:
             self._filter_t = t_s
             self._stage1 += np.where(valid, a * (w - self._stage1), 0.0)
             self._stage2 += a * (self._stage1 - self._stage2)
+        np.maximum(self._peak, np.abs(self._stage2), out=self._peak)
         if t_s - self._window_start >= s.window_s:
-            self._means.append(self._stage2.copy())
+            self._means.append(self._peak.copy())
+            self._signs.append(np.sign(self._stage2))
+            self._peak[:] = 0.0
             self._window_start = t_s
             return self._check_drift(t_s)
         return None
@@ -483,27 +489,26 @@ class InstabilityGuard:
         s = self.settings
         if len(self._means) <= s.growth_windows:
             return None
-        m = np.array(self._means)  # (n+1, channels)
-        same_sign = np.all(np.sign(m) == np.sign(m[-1]), axis=0) & (m[-1] != 0)
-        size = np.abs(m)
+        size = np.array(self._means)  # (n+1, channels): window peaks of |low-passed w|
+        m = size * self._signs[-1]  # signed, for the message
         with np.errstate(divide='ignore', invalid='ignore'):
             ratios = size[1:] / size[:-1]
             total = size[-1] / size[0]
             steady = np.log(ratios[-1]) >= 0.8 * np.log(ratios[0])
         steps = np.diff(size, axis=0)
         accelerating = steps[-1] >= 1.2 * steps[0]  # a ramp's steps stay equal
-        hit = same_sign & np.all(ratios >= s.min_window_growth, axis=0) & \
+        hit = np.all(ratios >= s.min_window_growth, axis=0) & \
             (total >= s.growth_factor) & steady & accelerating & (size[-1] >= s.floor_m)
-        hit &= np.all(np.isfinite(m), axis=0)
+        hit &= np.all(np.isfinite(size), axis=0)
         if not np.any(hit):
             return None
         ch = int(np.argmax(np.where(hit, size[-1], -1.0)))
         span = s.growth_windows * s.window_s
         rate = math.log(total[ch]) / span
-        return self._latch(f'channel {ch + 1}: strip drifting towards the '
-                           f'{"+z" if m[-1, ch] > 0 else "-z"} magnet, mean displacement '
+        return self._latch(f'channel {ch + 1}: low-frequency displacement grew '
                            f'x{total[ch]:.1f} in {span:g} s (growth rate {rate:.2f} 1/s) to '
-                           f'{m[-1, ch] * 1e3:+.2f} mm: loop unstable', ch, t_s, m[-1, ch])
+                           f'{size[-1, ch] * 1e3:.2f} mm (now {m[-1, ch] * 1e3:+.2f} mm, '
+                           f'drifting towards a magnet): loop unstable', ch, t_s, m[-1, ch])
 
     def _latch(self, reason, ch, t_s, level) -> GuardTrip:
         self.trip = GuardTrip(reason=reason, channel=ch + 1, time_s=float(t_s),
