@@ -17,6 +17,7 @@ import datetime
 import os
 import shutil
 import signal
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -145,9 +146,12 @@ def run(cfg, clock, scenario, scenario_path, specs, args) -> int:
                         log_dir / 'strip_bag_record.log', env=env,
                         ready_line='strip-bag: recording to')
             pm.start(rec, ready_timeout_s=line.get('startup_timeout_s', 60.0))
+        fifo = _fifo_prefix(line.get('fifo_priority', 0))
         for s in specs:
             argv = [str(_bin_dir() / s.executable), '--ros-args', '--params-file',
                     str(params_path), '-r', f'__node:={s.name}']
+            if s.kind in ('strip_sim', 'strip_ppf_controller'):
+                argv = fifo + argv
             pm.start(Child(s.name, argv, log_dir / f'{s.name}.log', env=env))
         (log_dir / 'pids.yaml').write_text(''.join(
             f'{c.name}: {c.pid}\n' for c in pm.children))
@@ -206,6 +210,20 @@ def run(cfg, clock, scenario, scenario_path, specs, args) -> int:
     if record:
         _say(f'bag: {run_dir}')
     return code
+
+
+def _fifo_prefix(priority: int) -> list:
+    """['chrt', '-f', N] for the 1 kHz loop (plant, controllers) if asked and permitted."""
+    if not priority:
+        return []
+    chrt = shutil.which('chrt')
+    if chrt is None or subprocess.run([chrt, '-f', str(priority), 'true'],
+                                      capture_output=True).returncode != 0:
+        _say(f'warning: SCHED_FIFO priority {priority} is not permitted here: normal '
+             'scheduling')
+        return []
+    _say(f'plant and controllers run under SCHED_FIFO priority {priority}')
+    return [chrt, '-f', str(priority)]
 
 
 def _start_monitor():

@@ -43,6 +43,7 @@ LINE_KEYS = {
     'stop_timeout_s': (float, (0.1, 60.0)),
     'on_node_exit': (str, ON_EXIT),
     'channels': (list, None),
+    'fifo_priority': (int, None),
 }
 
 
@@ -145,6 +146,10 @@ def validate(cfg: dict, source: str) -> None:
                     or not math.isfinite(value) or not allowed[0] <= value <= allowed[1]:
                 raise ConfigError(f'{source}: line.{key} must be a number in '
                                   f'[{allowed[0]:g}, {allowed[1]:g}], got {value!r}')
+        elif key == 'fifo_priority':
+            if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 99:
+                raise ConfigError(f'{source}: line.fifo_priority must be an integer 0-99 '
+                                  f'(0 = normal scheduling), got {value!r}')
         elif not isinstance(value, kind):
             raise ConfigError(f'{source}: line.{key} must be a {kind.__name__}, got {value!r}')
         elif allowed is not None and value not in allowed:
