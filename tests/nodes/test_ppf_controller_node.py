@@ -242,3 +242,28 @@ def test_main_runs_and_exits_cleanly_on_bad_config(ros_env):
                           text=True, timeout=30)
     assert proc.returncode == 2
     assert 'channels must be distinct' in proc.stderr and 'Traceback' not in proc.stderr
+
+
+def test_sim_time_pause_keeps_states(harness):
+    """Lockstep: a wall-clock stall of the plant faults the channel but keeps its states."""
+    h = harness(overrides=[Parameter('use_sim_time', value=True),
+                           Parameter('input_timeout_s', value=0.05)])
+    start = rclpy.time.Time(seconds=10.0)
+    msg = Clock()
+    msg.clock = start.to_msg()
+    h.clock_pub.publish(msg)
+    assert h.spin_until(lambda: h.node.get_clock().now().nanoseconds == start.nanoseconds)
+    reference = ChannelController()
+    step = rclpy.duration.Duration(nanoseconds=1_000_000)
+    stamp = start
+    for _ in range(20):
+        expected = reference.step(0.002, 1e-3)
+        cmd = h.send([NOMINAL - 0.002] * 5, stamp=stamp)
+        assert cmd.effort[0] == pytest.approx(expected)
+        stamp = stamp + step
+    h.diagnostics.clear()
+    assert h.spin_until(lambda: any(s.level == DiagnosticStatus.ERROR for s in h.statuses()),
+                        timeout=3.0)  # the stall is reported ...
+    expected = reference.step(0.002, 1e-3)
+    cmd = h.send([NOMINAL - 0.002] * 5, stamp=stamp)
+    assert cmd.effort[0] == pytest.approx(expected)  # ... and control resumes, no reset

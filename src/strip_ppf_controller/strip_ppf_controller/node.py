@@ -143,6 +143,9 @@ class PpfControllerNode(Node):
         self._last_stamp_ns: int | None = None
         self._last_answer: JointState | None = None
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        # Under simulated time (lockstep) a wall-clock silence is a paused plant, not lost
+        # time: the states are kept and resume if the next sample follows in sim time.
+        self._sim_time = bool(self.get_parameter('use_sim_time').value)
 
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.add_post_set_parameters_callback(self._after_set_parameters)
@@ -270,12 +273,19 @@ class PpfControllerNode(Node):
                 efforts.append(0.0)
                 continue
             if ch.faulted:
-                ch.controller.reset()
-                ch.last_good_stamp_ns = None
+                sim_gap_s = None if ch.last_good_stamp_ns is None else \
+                    (stamp - ch.last_good_stamp_ns) * 1e-9
+                resume = (self._sim_time and sim_gap_s is not None
+                          and 0 < sim_gap_s <= self._values['input_timeout_s'])
+                if not resume:
+                    ch.controller.reset()
+                    ch.last_good_stamp_ns = None
                 ch.faulted = False
                 recovered = True
-                self.get_logger().info(f'channel {ch.number}: good gap data, controlling '
-                                       '(from zero states)')
+                self.get_logger().info(
+                    f'channel {ch.number}: good gap data, controlling ' +
+                    ('(states kept: simulated time did not pass the timeout)' if resume
+                     else '(from zero states)'))
             dt = self._period_s if ch.last_good_stamp_ns is None else \
                 (stamp - ch.last_good_stamp_ns) * 1e-9
             w = nominal - gap
@@ -335,7 +345,8 @@ class PpfControllerNode(Node):
             ch.faulted = True
             ch.fault_reason = reason if ch.ever_good else \
                 f'waiting for gap samples on {topics.GAPS}'
-            ch.controller.reset()
+            if not self._sim_time:
+                ch.controller.reset()
         lost = [ch.number for ch in chans if ch.ever_good]
         waiting = [ch.number for ch in chans if not ch.ever_good]
         if lost:
@@ -343,7 +354,9 @@ class PpfControllerNode(Node):
         if waiting:
             self.get_logger().info(f'channels {waiting}: waiting for gap samples on '
                                    f'{topics.GAPS}; output zero')
-        if had_force:  # tell the plant at once instead of leaving the last force applied
+        # Tell a real-time plant at once instead of leaving the last force applied; a
+        # lockstep plant does not step without an answer, so it needs no zero command.
+        if had_force and not self._sim_time:
             out = JointState()
             out.header.stamp = self.get_clock().now().to_msg()
             out.name = [ch.name for ch in chans]
