@@ -11,13 +11,10 @@ from __future__ import annotations
 
 import json
 import math
-import signal
-import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import (
     FloatingPointRange,
@@ -27,13 +24,9 @@ from rcl_interfaces.msg import (
     SetParametersResult,
 )
 from rclpy.clock import Clock, ClockType
-from rclpy.exceptions import ParameterException
-from rclpy.executors import ExternalShutdownException
-from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
-from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, Float64MultiArray
 from std_srvs.srv import Trigger
@@ -47,6 +40,7 @@ from strip_model.schedule import (
     StabilityLimits,
 )
 
+from strip_ros_common.main import run_node
 from strip_ros_common import qos, topics
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
@@ -486,29 +480,7 @@ class GainSchedulerNode(Node):
 
 
 def main(args=None) -> int:
-    # SIGINT/SIGTERM end the spin loop between callbacks (a KeyboardInterrupt raised inside
-    # a callback would be reported by the executor as a fatal callback error)
-    stop = []
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stop.append(True))
-    node = None
-    try:
-        node = GainSchedulerNode()
-        executor = EventsExecutor()
-        executor.add_node(node)
-        while rclpy.ok() and not stop:
-            executor.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (ValueError, ParameterException) as exc:  # bad configuration: one line, exit 2
-        print(f'gain_scheduler: {exc}', file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node('gain_scheduler', GainSchedulerNode, args=args)
 
 
 if __name__ == '__main__':

@@ -8,11 +8,8 @@ docs/controller.md.
 from __future__ import annotations
 
 import math
-import signal
-import sys
 import time
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import (
     FloatingPointRange,
@@ -23,14 +20,11 @@ from rcl_interfaces.msg import (
 )
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks
-from rclpy.exceptions import ParameterException
-from rclpy.executors import ExternalShutdownException
-from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
-from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 from strip_model.control import ChannelController, ChannelSettings
 
+from strip_ros_common.main import run_node
 from strip_ros_common import qos, topics
 
 N_CHANNELS = topics.N_CHANNELS
@@ -412,29 +406,7 @@ class PpfControllerNode(Node):
 
 
 def main(args=None) -> int:
-    # SIGINT/SIGTERM end the spin loop between callbacks (a KeyboardInterrupt raised inside
-    # a callback would be reported by the executor as a fatal callback error)
-    stop = []
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stop.append(True))
-    node = None
-    try:
-        node = PpfControllerNode()
-        executor = EventsExecutor()
-        executor.add_node(node)
-        while rclpy.ok() and not stop:
-            executor.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (ValueError, ParameterException) as exc:  # bad configuration: one line, exit 2
-        print(f'strip_ppf_controller: {exc}', file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node('strip_ppf_controller', PpfControllerNode, args=args)
 
 
 if __name__ == '__main__':

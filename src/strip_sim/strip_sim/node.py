@@ -16,8 +16,6 @@ topics, the two clocks.  The node runs its own loop instead of a timer:
 from __future__ import annotations
 
 import math
-import signal
-import sys
 import time
 
 import numpy as np
@@ -30,11 +28,7 @@ from rcl_interfaces.msg import (
     ParameterDescriptor,
     SetParametersResult,
 )
-from rclpy.exceptions import ParameterException
-from rclpy.executors import ExternalShutdownException
-from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
-from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
@@ -44,6 +38,7 @@ from strip_model.disturbance import CROSSBOW_SHAPES
 from strip_model.params import StripParameters, kgf_to_n, n_to_kgf
 from strip_model.simulation import PlantConfig, RuntimeSettings, StripSimulation
 
+from strip_ros_common.main import run_node
 from strip_ros_common import qos, topics
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
@@ -515,28 +510,8 @@ class StripSimNode(Node):
 
 
 def main(args=None) -> int:
-    # SIGINT/SIGTERM end the loop between callbacks (a KeyboardInterrupt raised inside a
-    # callback would be reported by the executor as a fatal callback error)
-    stop = []
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stop.append(True))
-    node = None
-    try:
-        node = StripSimNode()
-        executor = EventsExecutor()
-        executor.add_node(node)
-        node.run(executor, lambda: not stop)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (ValueError, ParameterException) as exc:  # bad configuration: one line, exit 2
-        print(f'strip_sim: {exc}', file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node('strip_sim', StripSimNode, args=args,
+                    run=lambda node, executor, keep_running: node.run(executor, keep_running))
 
 
 if __name__ == '__main__':
