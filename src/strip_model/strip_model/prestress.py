@@ -9,8 +9,8 @@ resultants N = h * sigma [N/m] for T = 1 N:
     roller edges do not let the strip contract across its width, so the lateral strain
     is zero (eps_xx = 0  =>  sigma_xx = nu sigma_yy).  The paper's prestress analysis
     reports a uniform stress over the whole strip; this is the uniform state with the
-    clamps' Poisson restraint, and it reproduces Table 2 within 0.25 % (0.75 % at
-    800 kgf, rows 8-10).
+    clamps' Poisson restraint, and it reproduces Table 2 within 0.75 % (0.25 % but
+    for rows 8-10 at 800 kgf and row 10 at 1300 kgf).
 ``uniaxial``
     sigma_yy = T / (W h), sigma_xx = 0: a strip free to contract.  Misses the
     cross-width modes of Table 2 by 20-50 % (they depend on the lateral stress).
