@@ -218,6 +218,9 @@ class StripSimNode(Node):
         self.answered = np.zeros(N_CH, dtype=bool)
         self.current_ns = 0
         self.published_wall = 0.0
+        # publish time of recent samples, to time late answers too (stamp ns -> wall s)
+        self._sent_wall: dict[int, float] = {}
+        self._timed: set[int] = set()
         self.dead = set()
         self.seen = set()
         self.latencies = []
@@ -266,7 +269,10 @@ class StripSimNode(Node):
             self.seen.add(ch)
             if stamp == self.current_ns and not self.answered[ch - 1]:
                 self.answered[ch - 1] = True
-                self.latencies.append(now_wall - self.published_wall)
+        if stamp in self._sent_wall and stamp not in self._timed:
+            # first answer to that sample, in time or late
+            self._timed.add(stamp)
+            self.latencies.append(now_wall - self._sent_wall[stamp])
 
     def _on_tension(self, msg: Float64) -> None:
         value = msg.data
@@ -338,6 +344,11 @@ class StripSimNode(Node):
         self.answered[:] = False
         self._gap_msg = msg
         self.published_wall = time.perf_counter()
+        self._sent_wall[ns] = self.published_wall
+        if len(self._sent_wall) > 200:  # keep the last 0.2 s at 1 kHz
+            oldest = next(iter(self._sent_wall))
+            del self._sent_wall[oldest]
+            self._timed.discard(oldest)
         self.gap_pub.publish(msg)
         if self.sim.step_index % self.truth_every:
             return
