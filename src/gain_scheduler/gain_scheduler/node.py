@@ -17,10 +17,6 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import (
-    FloatingPointRange,
-    IntegerRange,
-    ParameterDescriptor,
-    ParameterType,
     SetParametersResult,
 )
 from rclpy.clock import Clock, ClockType
@@ -41,6 +37,7 @@ from strip_model.schedule import (
 )
 
 from strip_ros_common.main import run_node
+from strip_ros_common.params import descriptor as _descriptor
 from strip_ros_common import qos, topics
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
@@ -105,24 +102,6 @@ PARAMETERS = {
                       (0.001, 0.1), False),
     'diagnostics_period_s': (1.0, 'period of /diagnostics [s]', (0.05, 60.0), True),
 }
-
-
-def _descriptor(name, default, description, bounds, read_only) -> ParameterDescriptor:
-    d = ParameterDescriptor(name=name, description=description, read_only=read_only)
-    if isinstance(default, bool):
-        d.type = ParameterType.PARAMETER_BOOL
-    elif isinstance(default, int):
-        d.type = ParameterType.PARAMETER_INTEGER
-        d.integer_range = [IntegerRange(from_value=bounds[0], to_value=bounds[1], step=1)]
-    elif isinstance(default, float):
-        d.type = ParameterType.PARAMETER_DOUBLE
-        d.floating_point_range = [FloatingPointRange(from_value=bounds[0], to_value=bounds[1],
-                                                     step=0.0)]
-    elif isinstance(default, str):
-        d.type = ParameterType.PARAMETER_STRING
-    else:
-        d.type = ParameterType.PARAMETER_STRING_ARRAY
-    return d
 
 
 def schedule_settings(values: dict) -> ScheduleSettings:

@@ -12,10 +12,6 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import (
-    FloatingPointRange,
-    IntegerRange,
-    ParameterDescriptor,
-    ParameterType,
     SetParametersResult,
 )
 from rclpy.clock import Clock, ClockType
@@ -25,6 +21,7 @@ from sensor_msgs.msg import JointState
 from strip_model.control import ChannelController, ChannelSettings
 
 from strip_ros_common.main import run_node
+from strip_ros_common.params import descriptor as _descriptor
 from strip_ros_common import qos, topics
 
 N_CHANNELS = topics.N_CHANNELS
@@ -68,26 +65,6 @@ SETTINGS_FIELDS = {'k_ppf': 'k_ppf', 'filter_frequency_hz': 'filter_frequency_hz
                    'filter_damping': 'filter_damping', 'k_int': 'k_int',
                    'force_limit_n': 'force_limit_n',
                    'gain_transfer_time_s': 'gain_transfer_time_s'}
-
-
-def _descriptor(name, default, description, bounds, read_only) -> ParameterDescriptor:
-    d = ParameterDescriptor(name=name, description=description, read_only=read_only)
-    if isinstance(default, bool):
-        d.type = ParameterType.PARAMETER_BOOL
-    elif isinstance(default, int):
-        d.type = ParameterType.PARAMETER_INTEGER
-        if bounds:
-            d.integer_range = [IntegerRange(from_value=bounds[0], to_value=bounds[1], step=1)]
-    elif isinstance(default, float):
-        d.type = ParameterType.PARAMETER_DOUBLE
-        if bounds:
-            d.floating_point_range = [FloatingPointRange(from_value=bounds[0],
-                                                         to_value=bounds[1], step=0.0)]
-    elif isinstance(default, list) and default and isinstance(default[0], int):
-        d.type = ParameterType.PARAMETER_INTEGER_ARRAY
-    else:
-        d.type = ParameterType.PARAMETER_DOUBLE_ARRAY
-    return d
 
 
 def stamp_ns(stamp) -> int:

@@ -23,9 +23,6 @@ import rclpy
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import (
-    FloatingPointRange,
-    IntegerRange,
-    ParameterDescriptor,
     SetParametersResult,
 )
 from rclpy.node import Node
@@ -39,6 +36,7 @@ from strip_model.params import StripParameters, kgf_to_n, n_to_kgf
 from strip_model.simulation import PlantConfig, RuntimeSettings, StripSimulation
 
 from strip_ros_common.main import run_node
+from strip_ros_common.params import descriptor as _descriptor
 from strip_ros_common import qos, topics
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
@@ -119,17 +117,6 @@ PARAMETERS = {
                           '(simulated time)', (1e-4, 10.0), False),
 }
 STRUCTURAL = {k for k, v in PARAMETERS.items() if v[3]}
-
-
-def _descriptor(name, default, text, rng, read_only):
-    d = ParameterDescriptor(name=name, description=text, read_only=read_only)
-    if rng is not None:
-        if isinstance(default, float):
-            d.floating_point_range = [FloatingPointRange(from_value=float(rng[0]),
-                                                         to_value=float(rng[1]))]
-        elif isinstance(default, int) and not isinstance(default, bool):
-            d.integer_range = [IntegerRange(from_value=int(rng[0]), to_value=int(rng[1]))]
-    return d
 
 
 def _stamp(ns: int) -> Time:
