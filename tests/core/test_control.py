@@ -172,13 +172,19 @@ def test_output_is_always_finite_and_limited():
     assert np.all(np.isfinite(out)) and np.all(np.abs(out) <= 180.0)
 
 
-def test_long_interval_restarts_from_zero():
-    ctrl = ChannelController(ChannelSettings(k_int=10.0))
+def test_long_interval_restarts_the_filter_and_keeps_the_integrator():
+    ctrl = ChannelController(ChannelSettings(k_int=1000.0))
     run(ctrl, np.full(1000, 0.002))
-    assert ctrl.force_n > 1.0
+    held = ctrl.integrator_n
+    assert held == pytest.approx(-1000.0 * 1.0 * 0.002, rel=0.01)  # 1 s at 2 mm
+    assert ctrl.force_n > 1.0  # the PPF part, k_ppf p = 2000 x 0.002 = 4 N, dominates
     force = ctrl.step(0.002, 0.5)  # half a second without samples
     assert ctrl.restarts == 1
-    assert abs(force) < 0.1  # starts from zero states, no kick
+    # the filter starts again from zero states; the integrator keeps its force and
+    # integrates over the restart interval only (the error in the gap was not seen)
+    assert ctrl.integrator_n == pytest.approx(held - 1000.0 * 0.01 * 0.002, rel=1e-9)
+    assert abs(ctrl.filter_output_m) < 0.1 * 0.002
+    assert force == pytest.approx(ctrl.integrator_n + 2000.0 * ctrl.filter_output_m)
     ctrl.reset()
     assert ctrl.force_n == 0.0 and ctrl.integrator_n == 0.0 and ctrl.filter_output_m == 0.0
 

@@ -142,7 +142,9 @@ class ChannelSettings:
     (10, section 3.4), ``w_ref_m`` flatness reference [m], ``force_limit_n`` [N]
     (180 N, section 5.1), ``gain_transfer_time_s`` decay time of the offset left by a
     k_ppf change [s], ``restart_interval_s``: a longer interval between samples [s]
-    restarts the filter (its state no longer describes the strip).
+    restarts the PPF filter (its state no longer describes the vibration); the
+    integrator keeps its force (it balances the static load, which such a gap does not
+    change).
     """
 
     k_ppf: float = 2000.0
@@ -200,8 +202,11 @@ class ChannelController:
     Anti-windup by conditional integration: the integrator holds in a sample where the
     output saturates and the error pushes further into saturation, and it is clamped to
     the force limit.  The filter is discretized for each sample's dt (cached), so a missed
-    sample keeps the DC gain and the poles right; an interval longer than
-    ``restart_interval_s`` restarts the channel from zero states.
+    sample keeps the DC gain and the poles right.  An interval longer than
+    ``restart_interval_s`` restarts the PPF filter from zero states and integrates over
+    at most ``restart_interval_s``; the integrator keeps the force that holds the strip
+    flat (zeroing it would let the crossbow spring back in full after a 10 ms hiccup).
+    Zeroing everything is :meth:`reset`, for the node's input timeout and time jumps.
     """
 
     def __init__(self, settings: ChannelSettings | None = None):
@@ -213,13 +218,18 @@ class ChannelController:
 
     def reset(self) -> None:
         """Zero the filter, the integrator and the transfer offset (output becomes 0)."""
-        self._y1 = self._y2 = 0.0  # past inputs w [m]
-        self._p1 = self._p2 = 0.0  # past filter outputs [m]
+        self.restart_filter()
         self.integrator_n = 0.0
         self.offset_n = 0.0
         self.force_n = 0.0
         self.saturated = False
         self._last_error = 0.0
+
+    def restart_filter(self) -> None:
+        """Zero the PPF filter's past inputs and outputs; the integrator is kept."""
+        self._y1 = self._y2 = 0.0  # past inputs w [m]
+        self._p1 = self._p2 = 0.0  # past filter outputs [m]
+        self.offset_n = 0.0
 
     @property
     def filter_output_m(self) -> float:
@@ -282,9 +292,12 @@ class ChannelController:
         if not math.isfinite(dt) or dt <= 0:
             raise ValueError(f'sample interval must be positive, got {dt!r} s')
         s = self.settings
+        dt_int = dt
         if dt > s.restart_interval_s:
-            self.reset()
+            self.restart_filter()
             self.restarts += 1
+            self._last_error = w - s.w_ref_m
+            dt_int = s.restart_interval_s  # the error in the gap was not seen
         b0, b1, b2, a1, a2 = self.coefficients(dt)
         p = b0 * w + b1 * self._y1 + b2 * self._y2 - a1 * self._p1 - a2 * self._p2
         self._y2, self._y1 = self._y1, w
@@ -297,9 +310,9 @@ class ChannelController:
         u_ppf = s.k_ppf * p + self.offset_n
         error = w - s.w_ref_m
         if s.integral_form == 'trapezoid':
-            delta = -s.k_int * dt * 0.5 * (error + self._last_error)
+            delta = -s.k_int * dt_int * 0.5 * (error + self._last_error)
         else:
-            delta = -s.k_int * dt * error
+            delta = -s.k_int * dt_int * error
         self._last_error = error
         limit = s.force_limit_n
         trial = u_ppf + self.integrator_n + delta

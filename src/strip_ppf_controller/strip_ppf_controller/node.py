@@ -50,7 +50,7 @@ PARAMETERS = {
     'gap_valid_min_m': (0.0, 'smallest plausible gap reading [m]', (0.0, 0.1), False),
     'gap_valid_max_m': (0.030, 'largest plausible gap reading [m]', (0.0, 0.2), False),
     'sample_period_s': (0.001, 'nominal scan time T [s]; 10 T without a good sample '
-                        'restarts the filter', (0.0001, 0.1), True),
+                        'restarts the PPF filter (the integrator is kept)', (0.0001, 0.1), True),
     'max_sample_age_s': (0.02, 'a sample whose stamp differs from the clock by more than '
                          'this [s] is stale and rejected', (0.0005, 1.0), False),
     'input_timeout_s': (0.1, 'no good sample for this long [s]: output zero, states reset, '
@@ -370,6 +370,7 @@ class PpfControllerNode(Node):
                           force_n=ctrl.force_n, integrator_n=ctrl.integrator_n,
                           displacement_m=ch.displacement_m,
                           seconds_since_good_sample=round(now - ch.last_good_wall, 3),
+                          filter_restarts=ctrl.restarts,
                           **ch.counts)
             arr.status.append(DiagnosticStatus(
                 level=level, name=f'{self.get_name()}: channel {ch.number}',
