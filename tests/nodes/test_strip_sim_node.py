@@ -33,6 +33,7 @@ class Probe:
         self.node = rclpy.create_node('probe', context=context)
         self.gaps, self.applied, self.clock, self.status = [], [], [], None
         self.answer = None  # (names, forces) to answer each gap sample with
+        self.answer_every = 1  # answer only every n-th sample
         n = self.node
         cs = qos.control_stream(depth=100, deadline_s=None)
         n.create_subscription(JointState, topics.GAPS, self._on_gaps, cs)
@@ -49,7 +50,7 @@ class Probe:
         from sensor_msgs.msg import JointState
         self.gaps.append((msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9,
                           list(msg.position)))
-        if self.answer is not None:
+        if self.answer is not None and len(self.gaps) % self.answer_every == 0:
             cmd = JointState()
             cmd.header.stamp = msg.header.stamp
             cmd.name, cmd.effort = self.answer
@@ -118,6 +119,18 @@ def test_lockstep_waits_for_the_controller_and_applies_its_force(graph):
     _run(plant, ex, lambda: plant.dead == {1} and plant.sim.step_index > n + 50, 30.0)
     assert plant.sim.last_force_n[0] == 0.0  # command timed out: zero force
     assert plant.sim.timed_out_channels()[0]
+
+
+def test_realtime_plant_warns_when_loops_close_late(graph):
+    plant, probe, ex = graph(mode='realtime', command_timeout_s=0.2, status_period_s=0.2)
+    probe.answer = ([f'actuator_{n}' for n in range(1, 6)], [1.0] * 5)
+    probe.answer_every = 3  # two samples of three go unanswered: a third closed at most
+
+    def warned():
+        return probe.status and probe.status['_message'].startswith('real time: only')
+    _run(plant, ex, warned, 20.0)
+    assert float(probe.status['loops_closed_pct']) < 40.0
+    assert 'SCHED_FIFO' in probe.status['_message'] and '--lockstep' in probe.status['_message']
 
 
 def test_inputs_and_parameters_are_validated(graph):

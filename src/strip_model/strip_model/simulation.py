@@ -114,7 +114,7 @@ class RuntimeSettings:
     sensor_noise_m: float = 2e-6
     sensor_offset_m: tuple = (0.0, 0.0, 0.0, 0.0, 0.0)
     sensor_fault_channel: int = 0
-    command_timeout_s: float = 0.01
+    command_timeout_s: float = 0.05
 
     RANGES = {
         'eccentricity_amplitude_n': (0.0, 200.0),

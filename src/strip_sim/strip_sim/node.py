@@ -93,6 +93,10 @@ PARAMETERS = {
                             (1, 1000), True),
     'publish.clock_every': (5, 'publish /clock every n samples (controllers reject samples '
                             'more than 20 ms from their clock)', (1, 1000), True),
+    'realtime.min_loops_closed_pct': (99.0, 'real time: below this share of loops closed '
+                                      'within one sample in a status period the plant warns '
+                                      'that its results depart from lockstep [%]',
+                                      (0.0, 100.0), True),
     'status_period_s': (1.0, 'period of /strip/plant_status and /diagnostics (wall) [s]',
                         (0.05, 60.0), True),
     # runtime settings (RuntimeSettings fields, '.' -> '_')
@@ -113,8 +117,9 @@ PARAMETERS = {
     'sensor.offset_m': ([0.0] * 5, 'gap sensor offsets per channel [m]', None, False),
     'sensor.fault_channel': (0, 'fault drill: this channel (1-5) reads NaN, as a lost laser '
                              'reading; 0 = none', (0, 5), False),
-    'command_timeout_s': (0.01, 'a force command older than this counts as zero [s] '
-                          '(simulated time)', (1e-4, 10.0), False),
+    'command_timeout_s': (0.05, 'a force command older than this counts as zero [s] '
+                          '(simulated time; the control streams\' DDS deadline)', (1e-4, 10.0),
+                          False),
 }
 STRUCTURAL = {k for k, v in PARAMETERS.items() if v[3]}
 
@@ -401,11 +406,25 @@ class StripSimNode(Node):
             level, message = WARN, f"command timeout on channel(s) {values['timed_out_channels']}"
         elif self.last_problem:
             level, message = WARN, self.last_problem
+        elif self._late_loops(values):
+            level, message = WARN, self._late_loops(values)
         else:
             level, message = OK, 'running'
         return DiagnosticStatus(level=level, name='strip_sim: plant', message=message,
                                 hardware_id='strip_sim',
                                 values=[KeyValue(key=k, value=v) for k, v in values.items()])
+
+    def _late_loops(self, values: dict) -> str:
+        """Real time only: why this period's results depart from lockstep, or ''."""
+        if self.mode != 'realtime' or self.samples_in_period < 10 or not self.seen:
+            return ''
+        closed = 100.0 * self.closed_in_period / self.samples_in_period
+        if closed >= self.p['realtime.min_loops_closed_pct']:
+            return ''
+        return (f'real time: only {closed:.1f} % of loops closed within one sample (p99 '
+                f"latency {values['latency_p99_us']} us); late forces add delay, so results "
+                'depart from lockstep: give the plant and controllers SCHED_FIFO '
+                '(line.fifo_priority) or use --lockstep')
 
     def publish_status(self) -> None:
         now = time.monotonic()
