@@ -137,21 +137,20 @@ def run(cfg, clock, scenario, scenario_path, specs, args) -> int:
     code = EXIT_OK
     dead_reported = set()
     monitor = node = ctx = executor = None
+    fifo = _fifo_prefixes(line.get('fifo_priority', 0)) if clock == 'realtime' else {}
     try:
         if record:
-            rec = Child('strip_bag_record',
+            rec = Child('strip_bag_record', fifo.get('strip_bag_record', []) +
                         [str(recorder_exe), 'record', '--output', str(bag_parent), '--name',
                          stamp, '--params-file', str(params_path), '--scenario',
                          str(scenario_path)],
                         log_dir / 'strip_bag_record.log', env=env,
                         ready_line='strip-bag: recording to')
             pm.start(rec, ready_timeout_s=line.get('startup_timeout_s', 60.0))
-        fifo = _fifo_prefix(line.get('fifo_priority', 0))
         for s in specs:
             argv = [str(_bin_dir() / s.executable), '--ros-args', '--params-file',
                     str(params_path), '-r', f'__node:={s.name}']
-            if s.kind in ('strip_sim', 'strip_ppf_controller'):
-                argv = fifo + argv
+            argv = fifo.get(s.kind, []) + argv
             pm.start(Child(s.name, argv, log_dir / f'{s.name}.log', env=env))
         (log_dir / 'pids.yaml').write_text(''.join(
             f'{c.name}: {c.pid}\n' for c in pm.children))
@@ -212,18 +211,31 @@ def run(cfg, clock, scenario, scenario_path, specs, args) -> int:
     return code
 
 
-def _fifo_prefix(priority: int) -> list:
-    """['chrt', '-f', N] for the 1 kHz loop (plant, controllers) if asked and permitted."""
+def _fifo_prefixes(priority: int) -> dict:
+    """Node kind -> ['chrt', '-f', N] for a real-time run, where SCHED_FIFO is permitted.
+
+    As ros2_control's controller manager does for its loop: the 1 kHz loop (plant,
+    controllers) at `priority`; the recorder, the scheduler (its guard reads every gap
+    sample) and the scenario (the line's tension) at `priority` - 10, above normal work,
+    so that the loop cannot starve them of the samples they must not miss.  Where the user may not (no root, CAP_SYS_NICE or
+    rtprio limit) a warning and normal scheduling.
+    """
     if not priority:
-        return []
+        return {}
     chrt = shutil.which('chrt')
     if chrt is None or subprocess.run([chrt, '-f', str(priority), 'true'],
                                       capture_output=True).returncode != 0:
-        _say(f'warning: SCHED_FIFO priority {priority} is not permitted here: normal '
-             'scheduling')
-        return []
-    _say(f'plant and controllers run under SCHED_FIFO priority {priority}')
-    return [chrt, '-f', str(priority)]
+        _say(f'warning: SCHED_FIFO priority {priority} is not permitted here (needs '
+             'CAP_SYS_NICE or an rtprio limit in /etc/security/limits.conf): normal '
+             'scheduling, so loops may close late; the plant status reports the share')
+        return {}
+    low = max(1, priority - 10)
+    _say(f'SCHED_FIFO: plant and controllers at priority {priority}, recorder, scheduler '
+         f'and scenario at {low}')
+    loop, background = [chrt, '-f', str(priority)], [chrt, '-f', str(low)]
+    return {'strip_sim': loop, 'strip_ppf_controller': loop,
+            'strip_bag_record': background, 'gain_scheduler': background,
+            'strip_scenario': background}
 
 
 def _start_monitor():
