@@ -109,6 +109,63 @@ def test_new_gain_reaches_the_controllers_on_tension_steps(line):
     line.assert_alive()
 
 
+def test_default_rise_ramps_every_controller_within_the_latency(line):
+    """The shipped rise rules (hold, deadband, rate): the ramp starts when the hold ends,
+    every step of it reaches the controller within GAIN_LATENCY_S of the scheduler's ramp,
+    and the fall back to 600 kgf is immediate."""
+    from gain_scheduler.node import PARAMETERS
+    rules = {k: PARAMETERS[k][0] for k in ('rise_hold_s', 'rise_rate_n_per_m_s',
+                                           'rise_deadband_n')}
+    assert rules['rise_hold_s'] > 0 and rules['rise_rate_n_per_m_s'] < 1e4, rules
+    res = line.probe.set_params('/gain_scheduler', **rules)
+    assert all(r.successful for r in res), [r.reason for r in res]
+    from std_msgs.msg import Float64
+    meter = Float64(data=1300 * KGF)  # a tension meter publishes all the time: 50 Hz
+    timer = None
+    try:
+        line.probe.run_for(1.0)
+        k0 = float(line.schedule['k_applied'])
+        k_target = 0.8 * 5143.0
+        t0 = _tension(line, 1300)
+        timer = line.probe.node.create_timer(0.02, lambda: line.probe.tension_pub.publish(meter))
+        rate, hold = rules['rise_rate_n_per_m_s'], rules['rise_hold_s']
+        try:
+            _gain_after(line, t0, lambda v: v > 0.995 * k_target, timeout_s=60.0)
+        except AssertionError as exc:
+            raise AssertionError(f'{exc}; k_ppf changes since the step: '
+                                 f'{[e for e in line.events if e[0] >= t0]}; schedule: '
+                                 f'{line.schedule}') from None
+        rise = [(t, v) for t, v in line.events if t >= t0 and v > k0 + 1.0]  # no resyncs
+        # the scheduler may rise once 90 % of the hold is covered by readings
+        start = t0 + 0.9 * hold
+        assert rise[0][0] >= start - 0.02, (rise[0], t0)  # not before the hold ends
+        # its ramp: k0 + rate (t - start); each value reaches the controller within the
+        # latency of the ramp's time for it (transport, the 20 ms tick, the K_crit solve)
+        lags = [t - (start + (v - k0) / rate) for t, v in rise if v < 0.995 * k_target]
+        assert len(lags) >= 10, rise
+        assert max(lags) <= GAIN_LATENCY_S, (max(lags), rise)
+        t_top, k_top = next((t, v) for t, v in rise if v > 0.995 * k_target)
+        assert k_top == pytest.approx(k_target, rel=0.01)
+        t_end = start + (k_target - k0) / rate
+        assert t_top - t_end <= GAIN_LATENCY_S, (t_top, t_end)
+        print(f'rise {k0:.0f} -> {k_top:.0f} N/m: first step {rise[0][0] - t0:.3f} s after '
+              f'the tension step, top {t_top - t0:.3f} s (ramp end {t_end - t0:.3f} s), '
+              f'largest lag behind the ramp {max(lags):.3f} s over {len(lags)} steps')
+        line.probe.node.destroy_timer(timer)
+        timer = None
+        t1 = _tension(line, 600)
+        t, k = _gain_after(line, t1, lambda v: v < 0.81 * 2499.7)
+        assert t - t1 <= GAIN_LATENCY_S, (t - t1, k)
+        assert line.probe.status['contact'] == 'none'
+    finally:
+        if timer is not None:
+            line.probe.node.destroy_timer(timer)
+        res = line.probe.set_params('/gain_scheduler', rise_hold_s=0.0,
+                                    rise_rate_n_per_m_s=1e6, rise_deadband_n=0.0)
+    assert all(r.successful for r in res)
+    line.assert_alive()
+
+
 def test_guard_quiet_on_normal_steps_and_trips_before_contact(line):
     res = line.probe.set_params('/strip_sim', **{'air_knife.enabled': True})
     assert res[0].successful
