@@ -217,8 +217,8 @@ def _fifo_prefixes(priority: int) -> dict:
     As ros2_control's controller manager does for its loop: the 1 kHz loop (plant,
     controllers) at `priority`; the recorder, the scheduler (its guard reads every gap
     sample) and the scenario (the line's tension) at `priority` - 10, above normal work,
-    so that the loop cannot starve them of the samples they must not miss.  Where the user may not (no root, CAP_SYS_NICE or
-    rtprio limit) a warning and normal scheduling.
+    so that the loop cannot starve them of the samples they must not miss.  Where the
+    user may not (no root, CAP_SYS_NICE or rtprio limit) a warning and normal scheduling.
     """
     if not priority:
         return {}

@@ -118,7 +118,7 @@ PARAMETERS = {
     'sensor.fault_channel': (0, 'fault drill: this channel (1-5) reads NaN, as a lost laser '
                              'reading; 0 = none', (0, 5), False),
     'command_timeout_s': (0.05, 'a force command older than this counts as zero [s] '
-                          '(simulated time; the control streams\' DDS deadline)', (1e-4, 10.0),
+                          "(simulated time; the control streams' DDS deadline)", (1e-4, 10.0),
                           False),
 }
 STRUCTURAL = {k for k, v in PARAMETERS.items() if v[3]}
