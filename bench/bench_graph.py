@@ -1,6 +1,7 @@
 """Whole-graph speed: real-time loop closure and latency, CPU per process, lockstep speed.
 
     .venv/bin/python bench/bench_graph.py [--runs 3] [--seconds 20] [--no-fifo]
+        [--variants realtime:normal,realtime:fifo,lockstep:normal]
 
 Starts the graph as strip-line does (plant, one five-channel controller process, gain
 scheduler, recorder; own ROS domain, localhost) and reads the plant's status, which
@@ -8,7 +9,7 @@ measures on the plant side: the share of samples answered by every channel befor
 next sample (loops closed), and the latency from publishing a gap sample to receiving
 its force command (p50/p99/max per status period).  CPU per process from /proc.
 Variants: real time at 1 kHz; real time with the plant and controller under
-SCHED_FIFO (chrt -f 80) if the machine allows; lockstep (simulated s per wall s).
+SCHED_FIFO (chrt -f 50) if the machine allows; lockstep (simulated s per wall s).
 Prints one JSON document (medians over the runs, machine noted).  Never fails on speed.
 """
 
@@ -42,7 +43,15 @@ def cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / CLK
 
 
-def run_graph(mode: str, seconds: float, fifo: bool, record: bool, tmp: Path) -> dict:
+def cpu_jiffies() -> list[int]:
+    """Machine-wide /proc/stat cpu line: user nice system idle iowait irq softirq steal."""
+    return [int(v) for v in Path('/proc/stat').read_text().split('\n', 1)[0].split()[1:9]]
+
+
+def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path) -> dict:
+    """One run; sched: 'normal', or 'fifo' as strip-line's real time with its default
+    line.fifo_priority 50: plant and controller SCHED_FIFO 50, recorder and scheduler 40.
+    """
     from strip_line.config import nest
     from strip_line.process import Child, ProcessManager
     domain = random.SystemRandom().randint(1, 100)
@@ -80,15 +89,19 @@ def run_graph(mode: str, seconds: float, fifo: bool, record: bool, tmp: Path) ->
     tension = node.create_publisher(Float64, topics.TENSION, qos.latched())
     tension.publish(Float64(data=600 * KGF))
     try:
+        background = ['chrt', '-f', '40'] if sched == 'fifo' else []
         if record:
-            pm.start(Child('strip_bag_record', [str(BIN / 'strip-bag'), 'record', '--output',
-                                                str(tmp / 'bags')], tmp / 'rec.log', env=env,
+            pm.start(Child('strip_bag_record', background + [
+                str(BIN / 'strip-bag'), 'record', '--output', str(tmp / 'bags')],
+                tmp / 'rec.log', env=env,
                            ready_line='strip-bag: recording to'), ready_timeout_s=60)
         for name, (exe, _) in nodes.items():
             argv = [str(BIN / exe), '--ros-args', '--params-file', str(params),
                     '-r', f'__node:={name}']
-            if fifo and name in ('strip_sim', 'strip_ppf_controller'):
-                argv = ['chrt', '-f', '80'] + argv
+            if name in ('strip_sim', 'strip_ppf_controller'):
+                argv = (['chrt', '-f', '50'] if sched == 'fifo' else []) + argv
+            else:
+                argv = background + argv
             pm.start(Child(name, argv, tmp / f'{name}.log', env=env))
 
         def spin_until(pred, timeout):
@@ -102,9 +115,11 @@ def run_graph(mode: str, seconds: float, fifo: bool, record: bool, tmp: Path) ->
         t0 = time.monotonic()
         sim0 = float(statuses[-1][1]['sim_time_s'])
         cpu0 = {c.name: cpu_seconds(c.pid) for c in pm.children}
+        stat0 = cpu_jiffies()
         n0 = len(statuses)
         spin_until(lambda: time.monotonic() - t0 >= seconds, seconds + 30)
         cpu1 = {c.name: cpu_seconds(c.pid) for c in pm.children}
+        stat = [b - a for a, b in zip(stat0, cpu_jiffies())]
         wall = time.monotonic() - t0
         window = [s for _, s in statuses[n0:]]
         sim1 = float(statuses[-1][1]['sim_time_s'])
@@ -121,7 +136,7 @@ def run_graph(mode: str, seconds: float, fifo: bool, record: bool, tmp: Path) ->
     p99 = [float(s['latency_p99_us']) for s in window]
     mx = [float(s['latency_max_us']) for s in window]
     return {
-        'mode': mode, 'fifo': fifo, 'record': record, 'wall_s': round(wall, 2),
+        'mode': mode, 'sched': sched, 'record': record, 'wall_s': round(wall, 2),
         'sim_s_per_wall_s': round((sim1 - sim0) / wall, 3),
         'loop_rate_hz': round(samples / wall, 1) if samples else None,
         'loops_closed_pct': round(100 * closed / samples, 2) if samples else None,
@@ -131,6 +146,8 @@ def run_graph(mode: str, seconds: float, fifo: bool, record: bool, tmp: Path) ->
                        'max': max(mx) if mx else None},
         'overruns': int(window[-1]['overruns']) if window else None,
         'cpu_pct_per_process': {n: round(100 * (cpu1[n] - cpu0[n]) / wall, 1) for n in cpu0},
+        'machine_busy_pct': round(100 * sum(stat[:3] + stat[5:7]) / max(1, sum(stat)), 1),
+        'machine_steal_pct': round(100 * stat[7] / max(1, sum(stat)), 1),
         'dead_nodes': dead,
     }
 
@@ -142,6 +159,7 @@ def median_of(runs: list[dict]) -> dict:
         return float(np.median(vals)) if vals else None
     out = {'runs': len(runs), 'sim_s_per_wall_s': med('sim_s_per_wall_s'),
            'loop_rate_hz': med('loop_rate_hz'), 'loops_closed_pct': med('loops_closed_pct'),
+           'machine_steal_pct': med('machine_steal_pct'),
            'latency_us': {k: med('latency_us', k) for k in runs[0]['latency_us']},
            'cpu_pct_per_process': {n: float(np.median([r['cpu_pct_per_process'][n]
                                                        for r in runs]))
@@ -155,25 +173,31 @@ def main() -> int:
     ap.add_argument('--runs', type=int, default=3)
     ap.add_argument('--seconds', type=float, default=20.0, help='measured wall s per run')
     ap.add_argument('--no-fifo', action='store_true')
+    ap.add_argument('--variants', default='all',
+                    help="comma list of mode:sched, e.g. 'realtime:normal,lockstep:fifo'")
     args = ap.parse_args()
     fifo_ok = not args.no_fifo and shutil.which('chrt') is not None and subprocess.run(
-        ['chrt', '-f', '80', 'true'], capture_output=True).returncode == 0
-    variants = [('realtime', False, True), ('lockstep', False, True)]
-    if fifo_ok:
-        variants.insert(1, ('realtime', True, True))
+        ['chrt', '-f', '50', 'true'], capture_output=True).returncode == 0
+    if args.variants == 'all':
+        variants = [('realtime', 'normal')] + [('realtime', 'fifo')] * fifo_ok + \
+            [('lockstep', 'normal')]  # strip-line runs lockstep without SCHED_FIFO
+    else:
+        variants = [tuple(v.split(':')) for v in args.variants.split(',')]
     result = {'machine': {'cpus': os.cpu_count(), 'platform': platform.platform(),
                           'processor': platform.processor() or platform.machine(),
-                          'load_avg_at_start': os.getloadavg()},
+                          'load_avg_at_start': os.getloadavg(),
+                          'sched_fifo_permitted': fifo_ok},
               'graph': 'strip_sim + strip_ppf_controller (5 channels, 1 process) + '
                        'gain_scheduler + strip-bag record',
               'sample_rate_hz': 1000}
-    for mode, fifo, record in variants:
-        runs = []
-        for _ in range(args.runs):
+    runs = {v: [] for v in variants}
+    for _ in range(args.runs):  # interleaved, so that every variant sees the same machine
+        for mode, sched in variants:
             with tempfile.TemporaryDirectory() as tmp:
-                runs.append(run_graph(mode, args.seconds, fifo, record, Path(tmp)))
-        key = f'{mode}{"_fifo" if fifo else ""}{"_recording" if record else ""}'
-        result[key] = median_of(runs)
+                runs[(mode, sched)].append(run_graph(mode, args.seconds, sched, True,
+                                                     Path(tmp)))
+    for (mode, sched), rs in runs.items():
+        result[f'{mode}_{sched}_recording'] = median_of(rs)
     result['machine']['load_avg_at_end'] = os.getloadavg()
     print(json.dumps(result, indent=1))
     return 0
