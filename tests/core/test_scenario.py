@@ -187,3 +187,32 @@ def test_cli_usage_errors_are_one_line_and_exit_2(tmp_path, capsys):
     assert main(['check-scenario', str(default_scenario_path())]) == 0
     assert main(['show-config', '--realtime']) == 0
     assert 'mode: realtime' in capsys.readouterr().out
+
+
+def test_realtime_scheduling_prefixes(monkeypatch, capsys):
+    """SCHED_FIFO for the loop, 10 below for the recorder, scheduler and scenario; a
+    warning and none where chrt is refused; nothing for priority 0."""
+    from strip_line import cli
+    monkeypatch.setattr(cli.shutil, 'which', lambda name: '/usr/bin/chrt')
+    ran = []
+
+    def permitted(returncode):
+        def run(argv, **kwargs):
+            ran.append(argv)
+            return type('Done', (), {'returncode': returncode})()
+        return run
+
+    monkeypatch.setattr(cli.subprocess, 'run', permitted(0))
+    prefixes = cli._fifo_prefixes(50)
+    assert ran[-1] == ['/usr/bin/chrt', '-f', '50', 'true']
+    assert prefixes['strip_sim'] == prefixes['strip_ppf_controller'] == \
+        ['/usr/bin/chrt', '-f', '50']
+    for kind in ('strip_bag_record', 'gain_scheduler', 'strip_scenario'):
+        assert prefixes[kind] == ['/usr/bin/chrt', '-f', '40']
+    assert cli._fifo_prefixes(5)['gain_scheduler'] == ['/usr/bin/chrt', '-f', '1']
+    monkeypatch.setattr(cli.subprocess, 'run', permitted(1))
+    capsys.readouterr()
+    assert cli._fifo_prefixes(50) == {}
+    assert 'not permitted' in capsys.readouterr().out
+    assert cli._fifo_prefixes(0) == {}
+    assert load_config(None)['line']['fifo_priority'] == 50
