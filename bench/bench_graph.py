@@ -50,8 +50,7 @@ def cpu_jiffies() -> list[int]:
 
 def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path) -> dict:
     """One run; sched: 'normal', or 'fifo' as strip-line's real time with its default
-    line.fifo_priority 50: plant and controller SCHED_FIFO 50, recorder and scheduler 40.
-    """
+    line.fifo_priority 50: plant and controller under SCHED_FIFO 50."""
     from strip_line.config import nest
     from strip_line.process import Child, ProcessManager
     domain = random.SystemRandom().randint(1, 100)
@@ -89,19 +88,16 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path) ->
     tension = node.create_publisher(Float64, topics.TENSION, qos.latched())
     tension.publish(Float64(data=600 * KGF))
     try:
-        background = ['chrt', '-f', '40'] if sched == 'fifo' else []
         if record:
-            pm.start(Child('strip_bag_record', background + [
+            pm.start(Child('strip_bag_record', [
                 str(BIN / 'strip-bag'), 'record', '--output', str(tmp / 'bags')],
                 tmp / 'rec.log', env=env,
                            ready_line='strip-bag: recording to'), ready_timeout_s=60)
         for name, (exe, _) in nodes.items():
             argv = [str(BIN / exe), '--ros-args', '--params-file', str(params),
                     '-r', f'__node:={name}']
-            if name in ('strip_sim', 'strip_ppf_controller'):
-                argv = (['chrt', '-f', '50'] if sched == 'fifo' else []) + argv
-            else:
-                argv = background + argv
+            if name in ('strip_sim', 'strip_ppf_controller') and sched == 'fifo':
+                argv = ['chrt', '-f', '50'] + argv
             pm.start(Child(name, argv, tmp / f'{name}.log', env=env))
 
         def spin_until(pred, timeout):

@@ -190,8 +190,8 @@ def test_cli_usage_errors_are_one_line_and_exit_2(tmp_path, capsys):
 
 
 def test_realtime_scheduling_prefixes(monkeypatch, capsys):
-    """SCHED_FIFO for the loop, 10 below for the recorder, scheduler and scenario; a
-    warning and none where chrt is refused; nothing for priority 0."""
+    """SCHED_FIFO for the loop (plant, controllers) only; a warning and none where
+    chrt is refused; nothing for priority 0."""
     from strip_line import cli
     monkeypatch.setattr(cli.shutil, 'which', lambda name: '/usr/bin/chrt')
     ran = []
@@ -207,9 +207,7 @@ def test_realtime_scheduling_prefixes(monkeypatch, capsys):
     assert ran[-1] == ['/usr/bin/chrt', '-f', '50', 'true']
     assert prefixes['strip_sim'] == prefixes['strip_ppf_controller'] == \
         ['/usr/bin/chrt', '-f', '50']
-    for kind in ('strip_bag_record', 'gain_scheduler', 'strip_scenario'):
-        assert prefixes[kind] == ['/usr/bin/chrt', '-f', '40']
-    assert cli._fifo_prefixes(5)['gain_scheduler'] == ['/usr/bin/chrt', '-f', '1']
+    assert set(prefixes) == {'strip_sim', 'strip_ppf_controller'}
     monkeypatch.setattr(cli.subprocess, 'run', permitted(1))
     capsys.readouterr()
     assert cli._fifo_prefixes(50) == {}

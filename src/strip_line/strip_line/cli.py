@@ -215,10 +215,10 @@ def _fifo_prefixes(priority: int) -> dict:
     """Node kind -> ['chrt', '-f', N] for a real-time run, where SCHED_FIFO is permitted.
 
     As ros2_control's controller manager does for its loop: the 1 kHz loop (plant,
-    controllers) at `priority`; the recorder, the scheduler (its guard reads every gap
-    sample) and the scenario (the line's tension) at `priority` - 10, above normal work,
-    so that the loop cannot starve them of the samples they must not miss.  Where the
-    user may not (no root, CAP_SYS_NICE or rtprio limit) a warning and normal scheduling.
+    controllers) at `priority`, everything else at normal priority.  (With the recorder,
+    scheduler and scenario under SCHED_FIFO too, their demand passed the two cores and a
+    run stalled: the kernel's own threads starved.)  Where the user may not (no root,
+    CAP_SYS_NICE or rtprio limit) a warning and normal scheduling.
     """
     if not priority:
         return {}
@@ -229,13 +229,9 @@ def _fifo_prefixes(priority: int) -> dict:
              'CAP_SYS_NICE or an rtprio limit in /etc/security/limits.conf): normal '
              'scheduling, so loops may close late; the plant status reports the share')
         return {}
-    low = max(1, priority - 10)
-    _say(f'SCHED_FIFO: plant and controllers at priority {priority}, recorder, scheduler '
-         f'and scenario at {low}')
-    loop, background = [chrt, '-f', str(priority)], [chrt, '-f', str(low)]
-    return {'strip_sim': loop, 'strip_ppf_controller': loop,
-            'strip_bag_record': background, 'gain_scheduler': background,
-            'strip_scenario': background}
+    _say(f'SCHED_FIFO priority {priority} for the plant and the controllers')
+    loop = [chrt, '-f', str(priority)]
+    return {'strip_sim': loop, 'strip_ppf_controller': loop}
 
 
 def _start_monitor():

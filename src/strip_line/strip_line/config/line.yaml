@@ -12,10 +12,10 @@ line:
   startup_timeout_s: 60.0  # the recorder must be up within this
   stop_timeout_s: 5.0      # SIGINT, wait, SIGTERM, wait, SIGKILL
   on_node_exit: stop       # stop | continue (keep the others running, exit 1 at the end)
-  fifo_priority: 50        # real time only: plant and controllers under SCHED_FIFO N,
-                           # recorder and scheduler at N - 10, where permitted (else
-                           # normal scheduling and a warning); 0 = never.  Lockstep does
-                           # not use it.  See bench/bench_graph.py, bench_clock_modes.py
+  fifo_priority: 50        # real time only: plant and controllers under SCHED_FIFO N
+                           # where permitted (else normal scheduling and a warning);
+                           # 0 = never.  Lockstep does not use it.  See
+                           # bench/bench_graph.py and bench/bench_clock_modes.py
 
 parameters:
   strip_sim:               # docs/plant.md
