@@ -162,6 +162,24 @@ def test_process_manager_escalates_and_reaps(tmp_path):
     assert 'ready' in (tmp_path / 'polite.log').read_text()
 
 
+def test_process_manager_stops_the_recorder_last(tmp_path):
+    """The recorder gets its stop signal only once the others have exited."""
+    pm = ProcessManager(stop_timeout_s=2.0)
+    marker = tmp_path / 'node-alive'
+    node = (f'import time, sys, pathlib\np = pathlib.Path({str(marker)!r})\np.touch()\n'
+            'print("ready", flush=True)\ntry:\n    time.sleep(60)\n'
+            'except KeyboardInterrupt:\n    time.sleep(0.3)\n    p.unlink()\n    sys.exit(0)\n')
+    recorder = (f'import time, sys, pathlib\np = pathlib.Path({str(marker)!r})\n'
+                'print("ready", flush=True)\ntry:\n    time.sleep(60)\n'
+                'except KeyboardInterrupt:\n'
+                '    print("node alive at stop:", p.exists(), flush=True)\n    sys.exit(0)\n')
+    pm.start(_child(tmp_path, 'rec', recorder), ready_timeout_s=20)
+    pm.start(_child(tmp_path, 'node', node), ready_timeout_s=20)
+    assert marker.exists()
+    assert pm.stop_all(last=('rec',)) == {'rec': 0, 'node': 0}
+    assert 'node alive at stop: False' in (tmp_path / 'rec.log').read_text()
+
+
 def test_process_manager_reports_a_child_that_dies(tmp_path):
     pm = ProcessManager(stop_timeout_s=0.5)
     pm.start(_child(tmp_path, 'short', 'print("ready", flush=True)\nraise SystemExit(3)'))

@@ -248,6 +248,7 @@ def run(writer: QueuedBagWriter, topics, discovery_period_s) -> int:
         print(f'strip-bag: recording to {writer.bag.bag_dir}', flush=True)
         while not stop.is_set() and rclpy.ok():
             executor.spin_once(timeout_sec=0.1)
+        _drain(executor, writer)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
@@ -265,6 +266,21 @@ def run(writer: QueuedBagWriter, topics, discovery_period_s) -> int:
         print(f'strip-bag: error: {writer.error}', file=sys.stderr)
         return 1
     return 0
+
+
+def _drain(executor, writer, idle_s: float = 0.3, limit_s: float = 4.0) -> None:
+    """After a stop signal, take what DDS still holds for us (a recorder that fell behind
+    on a loaded machine has seconds of samples queued): spin until nothing arrived for
+    idle_s, at most limit_s."""
+    end = time.monotonic() + limit_s
+    last_count, last_change = writer.received, time.monotonic()
+    while rclpy.ok() and time.monotonic() < end:
+        executor.spin_once(timeout_sec=0.05)
+        now = time.monotonic()
+        if writer.received != last_count:
+            last_count, last_change = writer.received, now
+        elif now - last_change >= idle_s:
+            return
 
 
 def _store_final_parameters(node, writer):

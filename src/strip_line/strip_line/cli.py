@@ -195,7 +195,7 @@ def run(cfg, clock, scenario, scenario_path, specs, args) -> int:
     finally:
         if executor is not None:
             _stop_monitor(node, ctx, executor)
-        codes = pm.stop_all()
+        codes = pm.stop_all(last=('strip_bag_record',))
         signal.signal(signal.SIGINT, old_int)
         signal.signal(signal.SIGTERM, old_term)
     bad = {n: c for n, c in codes.items()

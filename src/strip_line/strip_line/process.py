@@ -105,9 +105,21 @@ class ProcessManager:
         """Children that have exited and were not expected to."""
         return [c for c in self.children if c.poll() is not None and not c.expected_exit]
 
-    def stop_all(self) -> dict:
-        """SIGINT, then SIGTERM, then SIGKILL every live child; reap all; return codes."""
-        live = [c for c in reversed(self.children) if c.poll() is None]
+    def stop_all(self, last=()) -> dict:
+        """SIGINT, then SIGTERM, then SIGKILL every live child; reap all; return codes.
+
+        Children named in `last` are stopped only after the others have exited (the
+        recorder: it then drains what it has not yet written while nothing else runs).
+        """
+        first = [c for c in reversed(self.children) if c.name not in last]
+        self._escalate(first)
+        self._escalate([c for c in reversed(self.children) if c.name in last])
+        return self._reap()
+
+    def _escalate(self, children) -> None:
+        live = [c for c in children if c.poll() is None]
+        if not live:
+            return
         for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
             for c in live:
                 c.signal_group(sig)
@@ -118,6 +130,8 @@ class ProcessManager:
             live = [c for c in live if c.poll() is None]
             if not live:
                 break
+
+    def _reap(self) -> dict:
         codes = {}
         for c in self.children:
             if c.proc is not None:
