@@ -101,6 +101,8 @@ def test_ppf_at_0_8_kcrit_damps_the_5_hz_vibration_as_the_model_predicts(line):
     ratio, open_loop = predicted_ratio(0.8 * kc)
     np.testing.assert_allclose(off, open_loop, rtol=0.05)  # the plant is the model
     measured = on / off
+    print(f'5 Hz amplitude ratio on/off at 0.8 K_crit = {0.8 * kc:.0f} N/m: measured '
+          f'{np.round(measured, 3)}, model {ratio:.3f}')
     assert np.all(measured <= ratio + RATIO_TOLERANCE), (measured, ratio)
     line.assert_alive()
 
@@ -116,9 +118,12 @@ def test_loop_is_bounded_at_0_95_and_grows_at_1_05_kcrit(line):
     early, late = peak[(t - t[0]) < 2.0].max(), peak[(t - t[0]) > 4.0].max()
     assert late < 1.5 * early, (early, late)
     assert line.probe.status['contact'] == 'none'
+    print(f'0.95 K_crit: peak {early * 1e6:.1f} um in 0-2 s, {late * 1e6:.1f} um in 4-6 s')
     _control(line, 1.05 * kc, 0.0)
     t, z = line.probe.run_for(7.0)
     drift = _window_means(t, z)  # the unstable mode is a slow divergence (real root)
+    print(f'1.05 K_crit: window-mean drift {drift[0] * 1e6:.2f} -> {drift[-1] * 1e6:.1f} um '
+          'in 7 s')
     assert drift[-1] > 20.0 * max(drift[0], 1e-7), drift
     assert drift[-1] > 2.0 * np.abs(z[:200]).max(), drift  # beyond the vibration level
     _control(line, 0.0, 0.0)
@@ -151,6 +156,8 @@ def test_flatness_loop_removes_the_crossbow(line):
     ok = means < 0.05 * bow
     assert ok[-1], f'residual bow {means[-1]:.2e} m of {bow:.2e} m'
     first_ok_for_good = ends[len(ok) - np.argmax(~ok[::-1])] if not ok.all() else ends[0]
+    print(f'crossbow {bow * 1e3:.3f} mm: under 5 % from {first_ok_for_good:.1f} s on, '
+          f'residual {means[-1] / bow * 100:.2f} %')
     assert first_ok_for_good <= CROSSBOW_TIME_S, first_ok_for_good
     _plant(line, **{'crossbow.enabled': False, 'eccentricity.enabled': True})
     _control(line, 0.0, 0.0)
