@@ -406,8 +406,8 @@ class StripSimNode(Node):
             level, message = WARN, f"command timeout on channel(s) {values['timed_out_channels']}"
         elif self.last_problem:
             level, message = WARN, self.last_problem
-        elif self._late_loops(values):
-            level, message = WARN, self._late_loops(values)
+        elif late := self._late_loops(values):
+            level, message = WARN, late
         else:
             level, message = OK, 'running'
         return DiagnosticStatus(level=level, name='strip_sim: plant', message=message,
@@ -422,9 +422,9 @@ class StripSimNode(Node):
         if closed >= self.p['realtime.min_loops_closed_pct']:
             return ''
         return (f'real time: only {closed:.1f} % of loops closed within one sample (p99 '
-                f"latency {values['latency_p99_us']} us); late forces add delay, so results "
-                'depart from lockstep: give the plant and controllers SCHED_FIFO '
-                '(line.fifo_priority) or use --lockstep')
+                f"latency {values['latency_p99_us']} us): late forces add delay, so results "
+                'depart from lockstep; SCHED_FIFO for the plant and controllers '
+                '(line.fifo_priority) helps, --lockstep does not depend on timing')
 
     def publish_status(self) -> None:
         now = time.monotonic()
