@@ -9,8 +9,10 @@ measures on the plant side: the share of samples answered by every channel befor
 next sample (loops closed), and the latency from publishing a gap sample to receiving
 its force command (p50/p99/max per status period).  CPU per process from /proc.
 Variants: real time at 1 kHz; real time with the plant and controller under
-SCHED_FIFO (chrt -f 50) if the machine allows; lockstep (simulated s per wall s).
-Prints one JSON document (medians over the runs, machine noted).  Never fails on speed.
+SCHED_FIFO (chrt -f 50, strip-line's default) if the machine allows; lockstep
+(simulated s per wall s).  The variants run interleaved, one run each per round, so
+that all see the same machine.  Prints one JSON document (medians over the runs, the
+machine's busy and steal shares from /proc/stat).  Never fails on speed.
 """
 
 from __future__ import annotations
@@ -91,8 +93,8 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path) ->
         if record:
             pm.start(Child('strip_bag_record', [
                 str(BIN / 'strip-bag'), 'record', '--output', str(tmp / 'bags')],
-                tmp / 'rec.log', env=env,
-                           ready_line='strip-bag: recording to'), ready_timeout_s=60)
+                tmp / 'rec.log', env=env, ready_line='strip-bag: recording to'),
+                ready_timeout_s=60)
         for name, (exe, _) in nodes.items():
             argv = [str(BIN / exe), '--ros-args', '--params-file', str(params),
                     '-r', f'__node:={name}']

@@ -140,7 +140,7 @@ def run(cfg, clock, scenario, scenario_path, specs, args) -> int:
     fifo = _fifo_prefixes(line.get('fifo_priority', 0)) if clock == 'realtime' else {}
     try:
         if record:
-            rec = Child('strip_bag_record', fifo.get('strip_bag_record', []) +
+            rec = Child('strip_bag_record',
                         [str(recorder_exe), 'record', '--output', str(bag_parent), '--name',
                          stamp, '--params-file', str(params_path), '--scenario',
                          str(scenario_path)],
