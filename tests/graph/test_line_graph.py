@@ -102,7 +102,7 @@ def test_ppf_at_0_8_kcrit_damps_the_5_hz_vibration_as_the_model_predicts(line):
     np.testing.assert_allclose(off, open_loop, rtol=0.05)  # the plant is the model
     measured = on / off
     print(f'5 Hz amplitude ratio on/off at 0.8 K_crit = {0.8 * kc:.0f} N/m: measured '
-          f'{np.round(measured, 3)}, model {ratio:.3f}')
+          f'{np.round(measured, 3)}, model {np.round(ratio, 3)}')
     assert np.all(measured <= ratio + RATIO_TOLERANCE), (measured, ratio)
     line.assert_alive()
 
