@@ -83,7 +83,9 @@ def measure(bag_dir: Path, wins) -> dict:
             'latency_p99_us_median_of_periods': float(np.median(p99)) if p99 else None}
 
 
-def run_line(clock: str, seed: int, fifo: int | None, scenario: str, tmp: Path) -> dict:
+def run_line(clock: str, seed: int, fifo: int | None, scenario: str,
+             tmp: Path) -> tuple[dict, Path]:
+    """One strip-line run: (run name and scheduling, bag folder)."""
     domain = random.SystemRandom().randint(101, 200)
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain),
                ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')

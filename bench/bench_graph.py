@@ -172,7 +172,7 @@ def main() -> int:
     ap.add_argument('--seconds', type=float, default=20.0, help='measured wall s per run')
     ap.add_argument('--no-fifo', action='store_true')
     ap.add_argument('--variants', default='all',
-                    help="comma list of mode:sched, e.g. 'realtime:normal,lockstep:fifo'")
+                    help="comma list of mode:sched, e.g. 'realtime:normal,realtime:fifo'")
     args = ap.parse_args()
     fifo_ok = not args.no_fifo and shutil.which('chrt') is not None and subprocess.run(
         ['chrt', '-f', '50', 'true'], capture_output=True).returncode == 0

@@ -218,15 +218,15 @@ class ChannelController:
 
     def reset(self) -> None:
         """Zero the filter, the integrator and the transfer offset (output becomes 0)."""
-        self.restart_filter()
+        self.restart_filter()  # also zeroes the transfer offset
         self.integrator_n = 0.0
-        self.offset_n = 0.0
         self.force_n = 0.0
         self.saturated = False
         self._last_error = 0.0
 
     def restart_filter(self) -> None:
-        """Zero the PPF filter's past inputs and outputs; the integrator is kept."""
+        """Zero the PPF filter's past inputs and outputs and the k_ppf transfer offset (a
+        term of the filter output); the integrator is kept."""
         self._y1 = self._y2 = 0.0  # past inputs w [m]
         self._p1 = self._p2 = 0.0  # past filter outputs [m]
         self.offset_n = 0.0
