@@ -16,8 +16,11 @@ from strip_bag.analyze import analyze
 pytestmark = [pytest.mark.ros, pytest.mark.graph, pytest.mark.slow]
 BIN = Path(__file__).resolve().parents[2] / '.venv' / 'bin'
 # The scheduler is left out: this test is about the recording of a session; the
-# controller gains are set by the scenario itself.
-CONFIG = 'line:\n  scheduler: false\n'
+# controller gains are set by the scenario itself.  The controllers also start with
+# control off, so the recorder's first snapshot of their parameters reads k_ppf 0
+# whether it comes before or after the scenario's t = 0 change (a race under load).
+CONFIG = ('line:\n  scheduler: false\nparameters:\n'
+          '  strip_ppf_controller: {k_ppf: 0.0, k_int: 0.0}\n')
 SCENARIO = """name: bag_test
 duration_s: 7.5
 initial_tension_kgf: 600
