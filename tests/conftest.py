@@ -2,10 +2,11 @@
 
 import json
 import os
-import random
 from pathlib import Path
 
 import pytest
+
+from ros_domains import reserve_domain
 
 DATA = Path(__file__).parent / 'data'
 REPO = Path(__file__).resolve().parents[1]
@@ -17,19 +18,16 @@ def paper():
     return json.loads((DATA / 'paper-data.json').read_text())
 
 
-def _free_domain_id() -> int:
-    # Fast DDS maps domains 0..232 to ports; 1..100 keeps clear of 0 (the default).
-    return random.SystemRandom().randint(1, 100)
-
-
 @pytest.fixture
-def ros_domain_id(monkeypatch) -> int:
-    """A random ROS_DOMAIN_ID with localhost-only discovery, set in os.environ."""
-    domain = _free_domain_id()
-    monkeypatch.setenv('ROS_DOMAIN_ID', str(domain))
+def ros_domain_id(monkeypatch):
+    """A ROS_DOMAIN_ID reserved for this test (ros_domains.py), with localhost-only
+    discovery, set in os.environ."""
+    reservation = reserve_domain()
+    monkeypatch.setenv('ROS_DOMAIN_ID', str(reservation.domain_id))
     monkeypatch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     monkeypatch.delenv('ROS_STATIC_PEERS', raising=False)
-    return domain
+    yield reservation.domain_id
+    reservation.release()
 
 
 @pytest.fixture

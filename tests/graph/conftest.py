@@ -7,7 +7,6 @@ reaped at the end, also on failure.
 """
 
 import os
-import random
 import sys
 import time
 from pathlib import Path
@@ -15,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from ros_domains import reserve_domain
 
 BIN = Path(sys.prefix) / 'bin'
 
@@ -31,10 +31,6 @@ def _priority_prefix() -> list:
     except OSError:
         ok = False
     return ['nice', '-n', '-10'] if ok else []
-
-
-def free_domain() -> int:
-    return random.SystemRandom().randint(1, 100)
 
 
 class Probe:
@@ -222,8 +218,9 @@ class Graph:
 
 @pytest.fixture(scope='module')
 def module_ros_env():
-    """(env, domain_id): a private random domain with localhost discovery for a module."""
-    domain = free_domain()
+    """(env, domain_id): a domain reserved for the module, with localhost discovery."""
+    reservation = reserve_domain()
+    domain = reservation.domain_id
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
                PYTHONUNBUFFERED='1', OPENBLAS_NUM_THREADS='1')
     env.pop('ROS_STATIC_PEERS', None)
@@ -231,6 +228,7 @@ def module_ros_env():
         mp.setenv('ROS_DOMAIN_ID', str(domain))
         mp.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
         yield env, domain
+    reservation.release()
 
 
 def sine_amplitude(t: np.ndarray, z: np.ndarray, f_hz: float) -> np.ndarray:
