@@ -101,7 +101,7 @@ def test_plant_steady_state_is_dc_gain(model, reduced):
 
 def test_tension_change_keeps_state(model):
     shared = reduce(model, [kgf_to_n(t) for t in (400, 1000, 2000)], q=16)
-    plant = DiscreteStripPlant(shared, T600, 1e-3)
+    plant = DiscreteStripPlant(shared, T600, 1e-3, (T600, kgf_to_n(1300)))
     for _ in range(300):
         plant.step(np.full(5, 10.0))
     y, v = plant.output(), plant.velocity()

@@ -170,7 +170,7 @@ def simulate(reduced, gain_of_t, tension_of_t=lambda t: T600, seconds=3.5, seed=
     and the largest |w| up to the trip [m].
     """
     rng = np.random.default_rng(seed)
-    plant = DiscreteStripPlant(reduced, tension_of_t(0.0), DT)
+    plant = DiscreteStripPlant(reduced, tension_of_t(0.0), DT, (T600, T800))
     chans = [ChannelController(ChannelSettings(k_ppf=gain_of_t(0.0),
                                                filter_frequency_hz=filter_hz))
              for _ in range(5)]

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from strip_model.disturbance import BandLimitedNoise
 from strip_model.params import kgf_to_n
-from strip_model.plant import DiscreteStripPlant
-from strip_model.simulation import BlockPlant, PlantConfig, RuntimeSettings, StripSimulation
+from strip_model.plant import DiscreteStripPlant, zoh_discretize
+from strip_model.simulation import PlantConfig, RuntimeSettings, StripSimulation
 
 T600 = kgf_to_n(600)
 
@@ -28,19 +28,24 @@ def quiet(sim):
     return sim
 
 
-def test_block_plant_matches_the_core_plant_at_a_grid_tension(sim):
+def test_simulator_plant_matches_the_exact_discretization_at_a_grid_tension(sim):
+    """The grid plant at a grid tension against e^{A dt} of the whole reduced model."""
     r = sim.reduced
     dt = sim.config.internal_step_s
     t = float(sim.plant.grid_n[10])
-    block = BlockPlant(r, t, dt, sim.config.tension_min_n, sim.config.tension_max_n)
-    core = DiscreteStripPlant(r, t, dt)
+    plant = DiscreteStripPlant(r, t, dt, (sim.config.tension_min_n, sim.config.tension_max_n))
+    a, b, c = r.state_space(t)
+    ad, bd = zoh_discretize(a, b, dt)
+    x = np.zeros(a.shape[0])
     rng = np.random.default_rng(1)
     for _ in range(300):
         u = rng.standard_normal(r.n_inputs)
-        block.step(u)
-        core.step(u)
-    np.testing.assert_allclose(block.output(), core.output(), rtol=1e-7, atol=1e-12)
-    np.testing.assert_allclose(block.velocity(), core.velocity(), rtol=1e-7, atol=1e-10)
+        y = plant.step(u)
+        x = ad @ x + bd @ u
+    np.testing.assert_allclose(y, c @ x, rtol=1e-7, atol=1e-12)
+    n_q = x.size // 2
+    np.testing.assert_allclose(plant.velocity(), c[:, :n_q] @ x[n_q:], rtol=1e-7, atol=1e-10)
+    np.testing.assert_allclose(plant.state, x, rtol=1e-7, atol=1e-9 * np.abs(x).max())
 
 
 def test_interpolated_tension_is_close_to_exact_and_keeps_the_state(sim):
@@ -48,23 +53,43 @@ def test_interpolated_tension_is_close_to_exact_and_keeps_the_state(sim):
     dt = sim.config.internal_step_s
     grid = sim.plant.grid_n
     t_mid = float(np.sqrt(grid[20] * grid[21]))
-    block = BlockPlant(r, grid[5], dt, sim.config.tension_min_n, sim.config.tension_max_n)
-    core = DiscreteStripPlant(r, grid[5], dt)
+    plant = DiscreteStripPlant(r, grid[5], dt, (sim.config.tension_min_n,
+                                                sim.config.tension_max_n))
     u = np.zeros(r.n_inputs)
     u[:5] = 10.0
     for _ in range(100):
-        block.step(u)
-        core.step(u)
-    before = block.output().copy()
-    block.set_tension(t_mid)
-    core.set_tension(t_mid)
-    np.testing.assert_allclose(block.output(), before)  # no jump
+        plant.step(u)
+    before = plant.output().copy()
+    velocity = plant.velocity().copy()
+    plant.set_tension(t_mid)
+    np.testing.assert_allclose(plant.output(), before)  # no jump
+    np.testing.assert_allclose(plant.velocity(), velocity)
+    exact = DiscreteStripPlant(r, t_mid, dt)  # one exact grid point at t_mid
+    exact.reset(plant.state)
+    np.testing.assert_allclose(exact.output(), before, rtol=1e-12, atol=1e-15)
     for _ in range(400):
-        block.step(u)
-        core.step(u)
-    err = np.abs(block.output() - core.output()).max()
-    assert err < 1e-4 * np.abs(core.output()).max()
-    assert np.abs(np.linalg.eigvals(block.ad[0])).max() < 1.0
+        plant.step(u)
+        exact.step(u)
+    err = np.abs(plant.output() - exact.output()).max()
+    assert err < 1e-4 * np.abs(exact.output()).max()
+    assert np.abs(np.linalg.eigvals(plant.ad[0])).max() < 1.0
+
+
+def test_plant_refuses_a_tension_outside_its_range_and_bad_input(sim):
+    r = sim.reduced
+    plant = DiscreteStripPlant(r, T600, 1e-3)
+    with pytest.raises(ValueError, match='outside'):
+        plant.set_tension(1.1 * T600)
+    with pytest.raises(ValueError, match='finite'):
+        plant.step(np.full(r.n_inputs, np.nan))
+    with pytest.raises(ValueError, match='finite'):
+        plant.step(np.zeros(r.n_inputs - 1))
+    with pytest.raises(ValueError, match='state'):
+        plant.reset(np.zeros(3))
+    with pytest.raises(ValueError, match='dt'):
+        DiscreteStripPlant(r, T600, float('nan'))
+    with pytest.raises(ValueError, match='empty'):
+        DiscreteStripPlant(r, T600, 1e-3, (2 * T600, T600))
 
 
 def test_eccentricity_response_matches_the_frequency_response(quiet):

@@ -57,15 +57,22 @@ def test_first_modes_and_shapes(modes_result):
     assert f1 == sorted(f1)
 
 
-def test_fast_modal_analysis_equals_core():
+def test_fig5_shapes_are_the_core_modes_clamped_at_the_rollers(modes_result):
+    """Fig. 5 draws the shapes of modal.modal_analysis: same modes, zero at both rollers,
+    and the drawn grid interpolates the shape the sensors see."""
     params = StripParameters()
-    t = context.tension_n(600.0)
-    core = modal.modal_analysis(context.model(params), t, 6)
-    fast, _, _ = modes.fast_modal_analysis(params, t, 6)
-    for a, b in zip(core, fast):
-        assert (a.nx, a.my) == (b.nx, b.my)
-        assert a.frequency_hz == pytest.approx(b.frequency_hz, rel=1e-12)
-        assert a.visibility == pytest.approx(b.visibility, rel=1e-6, abs=1e-9)
+    fe = context.model(params)
+    core, vectors = modal.modes_and_shapes(fe, context.tension_n(600.0), 6)
+    shapes = modes_result['shapes']
+    assert [m['frequency_hz'] for m in shapes['modes']] == pytest.approx(
+        [m.frequency_hz for m in core], rel=1e-12)
+    assert [(m['nx'], m['my']) for m in shapes['modes']] == [(m.nx, m.my) for m in core]
+    w = np.array(shapes['w'])
+    peak = np.abs(w).max(axis=(1, 2))
+    assert np.abs(w[:, 0, :]).max(axis=1) == pytest.approx(0.0, abs=1e-6 * peak.max())
+    assert np.abs(w[:, -1, :]).max(axis=1) == pytest.approx(0.0, abs=1e-6 * peak.max())
+    sensors = np.array([m.sensor_shape for m in core]).T
+    np.testing.assert_allclose(fe.outputs @ vectors, sensors, rtol=1e-12)
 
 
 def test_eq62_entries_within_two_percent(dc_result, paper):

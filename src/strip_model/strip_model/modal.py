@@ -91,6 +91,12 @@ def label_mode(model: StripFEModel, shape: np.ndarray) -> tuple[int, int]:
 
 def modal_analysis(model: StripFEModel, tension_n: float, n_modes: int = 20) -> list[Mode]:
     """Modes of the strip at tension T [N], lowest first, labelled (Table 2, Fig. 5)."""
+    return modes_and_shapes(model, tension_n, n_modes)[0]
+
+
+def modes_and_shapes(model: StripFEModel, tension_n: float, n_modes: int = 20):
+    """(list of Mode as :func:`modal_analysis`, mass-normalized shapes [free DOFs] as
+    columns), for callers that also draw the shapes (:func:`shapes_on_grid`)."""
     freqs, shapes = solve_modes(model, tension_n, n_modes)
     at_sensors = model.outputs @ shapes  # (n_act, n_modes)
     op, grid = _grid_operator(model, *LABEL_GRID)
@@ -101,7 +107,18 @@ def modal_analysis(model: StripFEModel, tension_n: float, n_modes: int = 20) -> 
         nx, my = label_from_grid(w)
         seen = float(np.abs(at_sensors[:, i]).max() / np.abs(w).max())
         modes.append(Mode(float(f), nx, my, seen, tuple(float(v) for v in at_sensors[:, i])))
-    return modes
+    return modes, shapes
+
+
+def shapes_on_grid(model: StripFEModel, shapes: np.ndarray, n_x: int, n_y: int):
+    """Mode shapes (free-DOF columns) sampled on an n_x x n_y grid over the whole span,
+    roller rows included: (w (n_modes, n_y, n_x) [m], (xs, ys) [m])."""
+    p = model.params
+    xs = np.linspace(0.0, p.width_m, n_x)
+    ys = np.linspace(0.0, p.length_m, n_y)
+    gx, gy = np.meshgrid(xs, ys)
+    w = model.point_operator(np.array([gx.ravel(), gy.ravel()])) @ shapes
+    return w.T.reshape(shapes.shape[1], n_y, n_x), (xs, ys)
 
 
 def visible_modes(modes: list[Mode], threshold: float = 0.05) -> list[Mode]:

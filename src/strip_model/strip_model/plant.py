@@ -3,11 +3,12 @@
 x[k+1] = Ad(T) x[k] + Bd(T) u[k],  y[k] = C x[k],  with u held constant over a step.
 The state lives in the reduced coordinates of a basis shared by all tensions (reduce
 with a list of tensions), so a tension change swaps the discretization and keeps the
-strip's state: no jump.  The discretization is redone when the tension moves by more
-than ``tension_rtol`` (relative).
+strip's state: no jump.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import scipy.linalg as sla
@@ -28,125 +29,172 @@ def zoh_discretize(a: np.ndarray, b: np.ndarray, dt: float):
     return e[:n, :n], e[:n, n:]
 
 
-class DiscreteStripPlant:
-    """Steps the reduced strip at a fixed dt [s]; inputs in the model's input order [N].
+def _positive_finite(value) -> bool:
+    try:
+        return math.isfinite(float(value)) and float(value) > 0
+    except (TypeError, ValueError):
+        return False
 
-    Each block of the reduced model (eq. 17) is diagonalized at the current tension,
-    K_r,j(T) phi = w^2 M_r,j phi, and every mode is discretized exactly (ZOH) with its
-    Rayleigh damping alpha + beta w^2.  A tension change costs one small symmetric
-    eigenproblem per block; the physical reduced coordinates z, z' carry over, so the
-    strip's displacement and velocity are continuous across the change.
+
+class DiscreteStripPlant:
+    """Reduced strip (eq. 17) stepped block by block with exact ZOH matrices.
+
+    The block-diagonal structure of the per-input reduction is kept: block j has the
+    state [z_j; z_j'] (padded to the largest block) and input u_j, so a step is one
+    batched matrix-vector product.  (Ad, Bd) are exact at the tensions of a geometric
+    grid ``grid_rtol`` apart over ``tension_range_n`` and linearly interpolated between
+    them; a grid point's matrices are computed once, when first needed (or all at once
+    by :meth:`precompute`), so a tension change costs an interpolation (about 0.1 ms for
+    the simulator's order 768), not a new discretization.  Without ``tension_range_n``
+    the plant is for the one tension it is built at.  Inputs [N] in
+    ``reduced.input_names`` order; outputs are displacements at the sensors [m].
     """
 
     def __init__(self, reduced: ReducedStripModel, tension_n: float, dt: float,
-                 tension_rtol: float = 1e-3):
-        if not np.isfinite(dt) or dt <= 0:
+                 tension_range_n: tuple[float, float] | None = None,
+                 grid_rtol: float = 0.02):
+        if not _positive_finite(dt):
             raise ValueError(f'step dt must be positive, got {dt!r} s')
+        if not _positive_finite(grid_rtol) or grid_rtol > 1:
+            raise ValueError(f'grid_rtol must be in (0, 1], got {grid_rtol!r}')
+        tension_n = validate_tension(tension_n)
+        if tension_range_n is None:
+            low = high = tension_n
+        else:
+            low, high = (validate_tension(t) for t in tension_range_n)
+            if low > high:
+                raise ValueError(f'tension range [{low:g}, {high:g}] N is empty')
         self.reduced = reduced
         self.dt = float(dt)
-        self.tension_rtol = float(tension_rtol)
-        sizes = reduced.block_sizes
-        self._slices = []
-        start = 0
-        for q in sizes:
-            self._slices.append(slice(start, start + q))
-            start += q
-        self.n_q = start
-        self._input_of_mode = np.concatenate(
-            [np.full(q, j) for j, q in enumerate(sizes)])
-        self._eta = np.zeros(self.n_q)
-        self._eta_dot = np.zeros(self.n_q)
+        self.n_blocks = reduced.n_inputs
+        self.q_max = max(reduced.block_sizes)
+        n_grid = 1 if high == low else max(
+            2, int(math.ceil(math.log(high / low) / math.log1p(grid_rtol))) + 1)
+        self.grid_n = np.geomspace(low, high, n_grid)
+        self._cache: dict[int, tuple] = {}
+        qm = self.q_max
+        n_out = reduced.n_outputs
+        c_disp = np.zeros((n_out, self.n_blocks, 2 * qm))
+        c_vel = np.zeros((n_out, self.n_blocks, 2 * qm))
+        for j, c in enumerate(reduced.outputs):
+            c_disp[:, j, :c.shape[1]] = c
+            c_vel[:, j, qm:qm + c.shape[1]] = c
+        self.c_disp = c_disp.reshape(n_out, -1)  # acts on the flattened block state
+        self.c_vel = c_vel.reshape(n_out, -1)
+        self._block_state = np.zeros((self.n_blocks, 2 * qm))
         self.tension_n = None
-        self._grid_tension = None
         self.set_tension(tension_n)
 
     @property
     def n_inputs(self) -> int:
         return self.reduced.n_inputs
 
-    def _discretize(self, tension_n: float) -> None:
-        r = self.reduced
-        phis, omegas2, gains, outputs = [], [], [], []
-        for j in range(r.n_inputs):
-            w2, phi = sla.eigh(r.stiffness(j, tension_n), r.masses[j])
-            if w2[0] <= 0:
-                raise ValueError(f'reduced stiffness not positive definite at {tension_n:g} N')
-            phis.append(phi)
-            omegas2.append(w2)
-            gains.append(phi.T @ r.inputs[j])
-            outputs.append(r.outputs[j] @ phi)
-        w2 = np.concatenate(omegas2)
-        damping = r.rayleigh_alpha + r.rayleigh_beta * w2
-        n = w2.size
-        aug = np.zeros((n, 3, 3))
-        aug[:, 0, 1] = 1.0
-        aug[:, 1, 0] = -w2
-        aug[:, 1, 1] = -damping
-        aug[:, 1, 2] = 1.0
-        e = sla.expm(aug * self.dt)
-        self._phis = phis
-        self._a = e[:, :2, :2]
-        self._b = e[:, :2, 2] * np.concatenate(gains)[:, None]
-        self._c = np.hstack(outputs)
+    @property
+    def n_q(self) -> int:
+        return int(sum(self.reduced.block_sizes))
 
-    def _physical(self):
-        z = np.concatenate([phi @ self._eta[sl] for phi, sl in zip(self._phis, self._slices)])
-        zd = np.concatenate([phi @ self._eta_dot[sl]
-                             for phi, sl in zip(self._phis, self._slices)])
-        return z, zd
+    @property
+    def tension_range_n(self) -> tuple[float, float]:
+        return float(self.grid_n[0]), float(self.grid_n[-1])
 
-    def _set_physical(self, z: np.ndarray, z_dot: np.ndarray) -> None:
-        r = self.reduced
-        for j, (phi, sl) in enumerate(zip(self._phis, self._slices)):
-            proj = phi.T @ r.masses[j]  # phi^-1 for M-orthonormal modes
-            self._eta[sl] = proj @ z[sl]
-            self._eta_dot[sl] = proj @ z_dot[sl]
+    def _grid_matrices(self, i: int):
+        if i not in self._cache:
+            t = float(self.grid_n[i])
+            qm, nb = self.q_max, self.n_blocks
+            ad = np.zeros((nb, 2 * qm, 2 * qm))
+            bd = np.zeros((nb, 2 * qm))
+            r = self.reduced
+            for j in range(nb):
+                q = r.block_sizes[j]
+                m, k = r.masses[j], r.stiffness(j, t)
+                if np.linalg.eigvalsh(k)[0] <= 0:
+                    raise ValueError(f'reduced stiffness not positive definite at {t:g} N')
+                d = r.rayleigh_alpha * m + r.rayleigh_beta * k
+                minv_k, minv_d = np.linalg.solve(m, k), np.linalg.solve(m, d)
+                a = np.block([[np.zeros((q, q)), np.eye(q)], [-minv_k, -minv_d]])
+                b = np.concatenate([np.zeros(q), np.linalg.solve(m, r.inputs[j])])[:, None]
+                a_d, b_d = zoh_discretize(a, b, self.dt)
+                idx = np.r_[0:q, qm:qm + q]
+                ad[j][np.ix_(idx, idx)] = a_d
+                bd[j, idx] = b_d[:, 0]
+            self._cache[i] = (ad, bd)
+        return self._cache[i]
 
-    def set_tension(self, tension_n: float) -> None:
-        """Follow a new line tension [N]; displacement and velocity are kept (no jump)."""
-        tension_n = validate_tension(tension_n)
-        self.tension_n = tension_n
-        if (self._grid_tension is not None
-                and abs(tension_n - self._grid_tension) <= self.tension_rtol * self._grid_tension):
-            return
-        state = self._physical() if self._grid_tension is not None else None
-        self._discretize(tension_n)
-        self._grid_tension = tension_n
-        if state is not None:
-            self._set_physical(*state)
+    def precompute(self) -> None:
+        """Compute the matrices of every grid tension now (avoids stalls in a ramp)."""
+        for i in range(self.grid_n.size):
+            self._grid_matrices(i)
+
+    def set_tension(self, tension_n: float) -> float:
+        """Follow tension T [N]; the state is kept (no jump).  ValueError for a tension
+        that is not finite and positive or lies outside ``tension_range_n``."""
+        t = validate_tension(tension_n)
+        if t == self.tension_n:
+            return t
+        low, high = self.tension_range_n
+        if not low * (1 - 1e-12) <= t <= high * (1 + 1e-12):
+            raise ValueError(f'tension {t:g} N is outside the modelled range of the plant '
+                             f'[{low:g}, {high:g}] N')
+        t = min(max(t, low), high)
+        if self.grid_n.size == 1:
+            self.ad, self.bd = self._grid_matrices(0)
+        else:
+            i = int(np.clip(np.searchsorted(self.grid_n, t) - 1, 0, self.grid_n.size - 2))
+            w = (t - self.grid_n[i]) / (self.grid_n[i + 1] - self.grid_n[i])
+            (a0, b0), (a1, b1) = self._grid_matrices(i), self._grid_matrices(i + 1)
+            if w <= 1e-12:
+                self.ad, self.bd = a0, b0
+            elif w >= 1 - 1e-12:
+                self.ad, self.bd = a1, b1
+            else:
+                self.ad, self.bd = (1 - w) * a0 + w * a1, (1 - w) * b0 + w * b1
+        self.tension_n = t
+        return t
+
+    def step(self, u: np.ndarray) -> np.ndarray:
+        """Advance dt with the inputs u [N] held (one per input, exact ZOH); returns the
+        new displacements at the sensors [m]."""
+        u = np.asarray(u, dtype=float)
+        if u.shape != (self.n_inputs,) or not np.isfinite(u).all():
+            raise ValueError(f'plant input must be {self.n_inputs} finite forces, got {u!r}')
+        self._block_state = (np.matmul(self.ad, self._block_state[:, :, None])[:, :, 0]
+                             + self.bd * u[:, None])
+        return self.output()
+
+    def output(self) -> np.ndarray:
+        """Displacements at the sensors [m], + towards the +z magnet."""
+        return self.c_disp @ self._block_state.ravel()
+
+    def velocity(self) -> np.ndarray:
+        """Velocities at the sensors [m/s]."""
+        return self.c_vel @ self._block_state.ravel()
 
     @property
     def state(self) -> np.ndarray:
-        """Reduced physical state [z; z'] (eq. 17 coordinates)."""
-        return np.concatenate(self._physical())
+        """Reduced physical state [z; z'] (eq. 17 coordinates, blocks in input order)."""
+        qm = self.q_max
+        sizes = self.reduced.block_sizes
+        z = [self._block_state[j, :q] for j, q in enumerate(sizes)]
+        zd = [self._block_state[j, qm:qm + q] for j, q in enumerate(sizes)]
+        return np.concatenate(z + zd)
+
+    def freeze(self) -> None:
+        """Zero all velocities (the strip held against a magnet)."""
+        self._block_state[:, self.q_max:] = 0.0
 
     def reset(self, state: np.ndarray | None = None) -> None:
-        """Zero the state, or set it to [z; z'] (length 2 n_q)."""
+        """Zero the state, or set it to [z; z'] (length 2 n_q, as :attr:`state`)."""
         if state is None:
-            self._eta[:] = 0.0
-            self._eta_dot[:] = 0.0
+            self._block_state[:] = 0.0
             return
         state = np.asarray(state, dtype=float)
-        if state.shape != (2 * self.n_q,) or not np.all(np.isfinite(state)):
-            raise ValueError(f'state must be {2 * self.n_q} finite values')
-        self._set_physical(state[:self.n_q], state[self.n_q:])
-
-    def output(self) -> np.ndarray:
-        """Displacements at the outputs [m] (positive towards the +z magnet)."""
-        return self._c @ self._eta
-
-    def velocity(self) -> np.ndarray:
-        """Velocities at the outputs [m/s]."""
-        return self._c @ self._eta_dot
-
-    def step(self, u: np.ndarray) -> np.ndarray:
-        """Advance one dt with inputs u held (exact ZOH); returns the new outputs [m]."""
-        u = np.asarray(u, dtype=float)
-        if u.shape != (self.n_inputs,) or not np.all(np.isfinite(u)):
-            raise ValueError(f'plant input must be {self.n_inputs} finite forces, got {u!r}')
-        drive = u[self._input_of_mode]
-        a, b = self._a, self._b
-        eta = a[:, 0, 0] * self._eta + a[:, 0, 1] * self._eta_dot + b[:, 0] * drive
-        self._eta_dot = a[:, 1, 0] * self._eta + a[:, 1, 1] * self._eta_dot + b[:, 1] * drive
-        self._eta = eta
-        return self.output()
+        n_q = self.n_q
+        if state.shape != (2 * n_q,) or not np.isfinite(state).all():
+            raise ValueError(f'state must be {2 * n_q} finite values')
+        qm = self.q_max
+        self._block_state[:] = 0.0
+        start = 0
+        for j, q in enumerate(self.reduced.block_sizes):
+            self._block_state[j, :q] = state[start:start + q]
+            self._block_state[j, qm:qm + q] = state[n_q + start:n_q + start + q]
+            start += q

@@ -34,7 +34,7 @@ from .actuator import ACTUATOR_MODELS, make_actuator
 from .fem import build_fe_model
 from .krylov import DEFAULT_BETA, ReducedStripModel, reduce
 from .params import StripParameters, kgf_to_n, validate_tension
-from .plant import zoh_discretize
+from .plant import DiscreteStripPlant
 
 EXTRA_INPUTS = ('eccentricity', 'air_knife', 'crossbow')
 
@@ -166,105 +166,6 @@ def _finite(value) -> bool:
         return False
 
 
-class BlockPlant:
-    """Reduced strip (eq. 17) stepped block by block with exact ZOH matrices.
-
-    The block-diagonal structure of the per-input reduction is kept: block j has the
-    state [z_j; z_j'] (padded to the largest block) and input u_j, so a step is one
-    batched matrix-vector product.  (Ad, Bd) are exact at grid tensions and linearly
-    interpolated between them.  Inputs [N] in ``reduced.input_names`` order; outputs
-    are displacements at the sensors [m].
-    """
-
-    def __init__(self, reduced: ReducedStripModel, tension_n: float, dt: float,
-                 tension_min_n: float, tension_max_n: float, grid_rtol: float = 0.02):
-        self.reduced = reduced
-        self.dt = float(dt)
-        self.n_blocks = reduced.n_inputs
-        self.q_max = max(reduced.block_sizes)
-        n_grid = int(math.ceil(math.log(tension_max_n / tension_min_n)
-                               / math.log1p(grid_rtol))) + 1
-        self.grid_n = np.geomspace(tension_min_n, tension_max_n, max(n_grid, 2))
-        self._cache: dict[int, tuple] = {}
-        qm = self.q_max
-        n_out = reduced.n_outputs
-        c_disp = np.zeros((n_out, self.n_blocks, 2 * qm))
-        c_vel = np.zeros((n_out, self.n_blocks, 2 * qm))
-        for j, c in enumerate(reduced.outputs):
-            c_disp[:, j, :c.shape[1]] = c
-            c_vel[:, j, qm:qm + c.shape[1]] = c
-        self.c_disp = c_disp.reshape(n_out, -1)  # acts on the flattened state
-        self.c_vel = c_vel.reshape(n_out, -1)
-        self.state = np.zeros((self.n_blocks, 2 * qm))
-        self.tension_n = None
-        self.set_tension(tension_n)
-
-    @property
-    def tension_range_n(self) -> tuple[float, float]:
-        return float(self.grid_n[0]), float(self.grid_n[-1])
-
-    def _grid_matrices(self, i: int):
-        if i not in self._cache:
-            t = float(self.grid_n[i])
-            qm, nb = self.q_max, self.n_blocks
-            ad = np.zeros((nb, 2 * qm, 2 * qm))
-            bd = np.zeros((nb, 2 * qm))
-            r = self.reduced
-            for j in range(nb):
-                q = r.block_sizes[j]
-                m, k = r.masses[j], r.stiffness(j, t)
-                d = r.rayleigh_alpha * m + r.rayleigh_beta * k
-                minv_k, minv_d = np.linalg.solve(m, k), np.linalg.solve(m, d)
-                a = np.block([[np.zeros((q, q)), np.eye(q)], [-minv_k, -minv_d]])
-                b = np.concatenate([np.zeros(q), np.linalg.solve(m, r.inputs[j])])[:, None]
-                a_d, b_d = zoh_discretize(a, b, self.dt)
-                idx = np.r_[0:q, qm:qm + q]
-                ad[j][np.ix_(idx, idx)] = a_d
-                bd[j, idx] = b_d[:, 0]
-            self._cache[i] = (ad, bd)
-        return self._cache[i]
-
-    def precompute(self) -> None:
-        """Compute the matrices of every grid tension now (avoids stalls in a ramp)."""
-        for i in range(self.grid_n.size):
-            self._grid_matrices(i)
-
-    def set_tension(self, tension_n: float) -> float:
-        """Follow tension T [N] (clamped to the modelled range); the state is kept."""
-        t = min(max(validate_tension(tension_n), self.grid_n[0]), self.grid_n[-1])
-        if t == self.tension_n:
-            return t
-        i = int(np.clip(np.searchsorted(self.grid_n, t) - 1, 0, self.grid_n.size - 2))
-        w = (t - self.grid_n[i]) / (self.grid_n[i + 1] - self.grid_n[i])
-        (a0, b0), (a1, b1) = self._grid_matrices(i), self._grid_matrices(i + 1)
-        if w <= 1e-12:
-            self.ad, self.bd = a0, b0
-        elif w >= 1 - 1e-12:
-            self.ad, self.bd = a1, b1
-        else:
-            self.ad, self.bd = (1 - w) * a0 + w * a1, (1 - w) * b0 + w * b1
-        self.tension_n = t
-        return t
-
-    def step(self, u: np.ndarray) -> None:
-        """Advance dt with the inputs u [N] held (one per block)."""
-        self.state = np.matmul(self.ad, self.state[:, :, None])[:, :, 0] + self.bd * u[:, None]
-
-    def output(self) -> np.ndarray:
-        """Displacements at the sensors [m], + towards the +z magnet."""
-        return self.c_disp @ self.state.ravel()
-
-    def velocity(self) -> np.ndarray:
-        return self.c_vel @ self.state.ravel()
-
-    def freeze(self) -> None:
-        """Zero all velocities (the strip held against a magnet)."""
-        self.state[:, self.q_max:] = 0.0
-
-    def reset(self) -> None:
-        self.state[:] = 0.0
-
-
 @dataclass
 class Sample:
     """One published sample: time [s], gaps [m], true z [m] and z' [m/s], forces [N]."""
@@ -330,8 +231,9 @@ class StripSimulation:
         self.reduced = reduced
         self.n_act = c.strip.n_actuators
         t0 = c.crossbow_reference_tension_n if initial_tension_n is None else initial_tension_n
-        self.plant = BlockPlant(self.reduced, t0, c.internal_step_s, c.tension_min_n,
-                                c.tension_max_n, c.tension_grid_rtol)
+        self.plant = DiscreteStripPlant(self.reduced, self._clamped(t0), c.internal_step_s,
+                                        (c.tension_min_n, c.tension_max_n),
+                                        c.tension_grid_rtol)
         # crossbow load scale per metre of bow depth at the reference tension
         self._crossbow_per_m = 1.0 / dist.crossbow_depth_per_unit(
             self.model, loads['crossbow'], c.crossbow_reference_tension_n)
@@ -365,7 +267,11 @@ class StripSimulation:
     def set_tension(self, tension_n: float) -> float:
         """Follow the line tension [N]; ValueError if not finite and positive.  Returns the
         tension used (clamped to the modelled range)."""
-        return self.plant.set_tension(tension_n)
+        return self.plant.set_tension(self._clamped(tension_n))
+
+    def _clamped(self, tension_n: float) -> float:
+        c = self.config
+        return min(max(validate_tension(tension_n), c.tension_min_n), c.tension_max_n)
 
     def update_settings(self, **changes) -> None:
         """Change runtime settings (validated; nothing changes if one is bad)."""
@@ -434,8 +340,7 @@ class StripSimulation:
             u[self.n_act + 1] = (s.air_knife_rms_n * self._air_knife_source().next()
                                  if s.air_knife_enabled else 0.0)
             u[self.n_act + 2] = crossbow
-            self.plant.step(u)
-            z = self.plant.output()
+            z = self.plant.step(u)
             if max(z.max(), -z.min()) >= limit:
                 ch = int(np.argmax(np.abs(z)))
                 self.contact = (t0 + (i + 1) * h, ch + 1, '+z' if z[ch] > 0 else '-z')
