@@ -91,6 +91,21 @@ def build_parser() -> argparse.ArgumentParser:
                    help='write A, B, C (continuous) and Ad, Bd (exact ZOH at --dt)')
     command('summary', 'our numbers beside the paper (Table 2, eq. 62, Table 3)',
             (600.0, 800.0, 1300.0))
+    p = command('tune', 'broadband PPF tuning: filter and gain minimising the vibration '
+                '(0-50 Hz, flat force PSD at the actuators) under K <= margin K_crit')
+    p.add_argument('--margin', type=float, default=0.8,
+                   help="K_PPF bound as a fraction of K_crit (default 0.8, the line's)")
+    p.add_argument('--k-int', type=float, default=0.0, metavar='K',
+                   help='flatness integral gain run beside the PPF [N/(m s)] (default 0: '
+                        "PPF alone, as the paper's figures; the line runs 5000)")
+    p.add_argument('--negative-stiffness-n-per-m', type=float, default=0.0, metavar='K',
+                   help='actuator negative stiffness per pair [N/m] (biased magnets)')
+    p.add_argument('--tuning', choices=('broadband', 'paper'), default='broadband',
+                   help="broadband optimum, or the paper's 5 Hz / 0.7 at margin K_crit")
+    p.add_argument('--dt', type=float, default=1e-3, help='controller scan time [s]')
+    p.add_argument('--f-max-hz', type=float, default=50.0, help='band 0..F (default 50)')
+    p.add_argument('--compare-unequal', action='store_true',
+                   help='also optimise unequal edge/inner/centre gains and report the gain')
     return parser
 
 
@@ -192,6 +207,40 @@ def _reduce(model, args, tension_n):
     return out
 
 
+def _tune(model, args, tension_n):
+    from .stability import dc_gain, k_crit_equal
+    from .tuning import BandSettings, BroadbandTuner, flatness, unequal_gain_improvement
+    k_neg = float(args.negative_stiffness_n_per_m)
+    if not np.isfinite(k_neg) or k_neg < 0:
+        raise ValueError(f'--negative-stiffness-n-per-m must be >= 0, got {k_neg}')
+    if not np.isfinite(args.margin) or not 0 < args.margin < 1:
+        raise ValueError(f'--margin must be in (0, 1), got {args.margin}')
+    tuner = getattr(args, '_tuner', None)
+    if tuner is None:
+        band = BandSettings(f_max_hz=args.f_max_hz, dt_s=args.dt, k_int=args.k_int)
+        tensions = _tensions_n(args)
+        span = (min(min(tensions), 400 * KGF_TO_N), max(max(tensions), 2000 * KGF_TO_N))
+        tuner = args._tuner = BroadbandTuner(model.params, band, span, k_neg)
+    g = dc_gain(model, tension_n, extra_stiffness_n_per_m=-k_neg)
+    k_crit = k_crit_equal(g)
+    result = tuner.tune(tension_n, k_crit, args.margin, method=args.tuning)
+    strip = tuner.sampled(tension_n)
+    out = {**_head(tension_n), 'filter_frequency_hz': result.filter_frequency_hz,
+           'filter_damping': result.filter_damping, 'k_ppf': result.k_ppf,
+           'predicted_broadband_db': result.predicted_broadband_db,
+           'tuning': result.method, 'k_crit': k_crit, 'k_ratio': result.k_ratio,
+           'margin': args.margin, 'k_int': args.k_int, 'negative_stiffness_n_per_m': k_neg,
+           'paper_broadband_db': tuner.tune(tension_n, k_crit, args.margin, 'paper',
+                                            check_sampled=False).predicted_broadband_db,
+           'sampled_spectral_radius': result.sampled_spectral_radius,
+           'stable': result.stable, 'first_mode_hz': strip.first_mode_hz,
+           'flatness_db': flatness(strip, result), 'evaluations': result.evaluations,
+           'compute_s': result.compute_s, 'band_hz': [0.0, args.f_max_hz], 'dt_s': args.dt}
+    if args.compare_unequal:
+        out['unequal_gains'] = unequal_gain_improvement(strip, g, result)
+    return out
+
+
 def _print_table(command: str, results: list[dict]) -> None:
     for r in results:
         print(f"T = {r['tension_kgf']:.1f} kgf ({r['tension_n']:.1f} N)")
@@ -220,6 +269,20 @@ def _print_table(command: str, results: list[dict]) -> None:
                   f'of peak')
             if 'export' in r:
                 print(f"  exported {r['export']}")
+        elif command == 'tune':
+            print(f"  {r['tuning']}: filter {r['filter_frequency_hz']:.3f} Hz, damping "
+                  f"{r['filter_damping']:.3f}, K_PPF {r['k_ppf']:.1f} N/m "
+                  f"({r['k_ratio']:.3f} K_crit, K_crit {r['k_crit']:.1f} N/m)")
+            print(f"  broadband 0-{r['band_hz'][1]:g} Hz: {r['predicted_broadband_db']:+.2f} dB "
+                  f"against control off (paper's tuning {r['paper_broadband_db']:+.2f} dB); "
+                  f"sampled loop spectral radius {r['sampled_spectral_radius']:.6f}")
+            worst = max(r['flatness_db'].values())
+            print(f'  flatness: at most {worst:+.2f} dB for f x0.9/x1.1, damping -+0.1, '
+                  'K x0.9/x1.1')
+            if 'unequal_gains' in r:
+                u = r['unequal_gains']
+                print(f"  unequal gains: {u['improvement_db']:+.3f} dB "
+                      f"(K = {', '.join(f'{k:.0f}' for k in u['unequal_k_ppf'])} N/m)")
 
 
 def main(argv=None) -> int:
@@ -241,7 +304,7 @@ def main(argv=None) -> int:
         from .fem import build_fe_model
         model = build_fe_model(params)
         handler = {'modes': _modes, 'dc-gain': _dc_gain, 'kcrit': _kcrit,
-                   'reduce': _reduce}[args.command]
+                   'reduce': _reduce, 'tune': _tune}[args.command]
         results = [handler(model, args, t) for t in tensions]
     except (_UsageError, ValueError) as exc:
         print(f'strip-model: error: {exc}', file=sys.stderr)
