@@ -305,3 +305,71 @@ def test_guard_settings_validated():
                 dict(excursion_limit_m=math.nan)):
         with pytest.raises(ValueError):
             GuardSettings(**bad)
+
+
+# --- the hold runs on time ---------------------------------------------------------------
+
+def test_a_tension_published_once_completes_its_rise(limits):
+    """One reading, as a PLC or an OPC UA write publishes it (on change only): the hold
+    runs on the clock, so the rise comes when the hold has elapsed, and the gain ramps."""
+    sched = GainSchedule(ScheduleSettings(), limits=limits)
+    k0 = sched.k_applied
+    assert sched.observe(T1300, 10.0) == ('hold', T1300)
+    for t in np.arange(10.02, 10.99, 0.02):  # the node's 50 Hz timer, no new reading
+        assert sched.update_time(t) == 'hold'
+        sched.advance(0.02)
+    assert sched.k_applied == k0
+    assert sched.update_time(11.0) == 'rise'  # rise_hold_s = 1 s after the reading
+    assert sched.limit.tension_n == pytest.approx(T1300, abs=10.0)
+    assert sched.update_time(11.02) == 'hold'  # once per new tension
+    for _ in range(500):
+        sched.advance(0.01)
+    assert sched.k_applied == pytest.approx(0.8 * sched.limit.k_crit, rel=1e-9)
+    assert sched.k_applied > 2 * k0
+
+
+def test_the_time_driven_hold_keeps_the_rules(limits):
+    s = ScheduleSettings(rise_hold_s=1.0, rise_deadband_n=50.0)
+    sched = GainSchedule(s, limits=limits)
+    sched.update_tension(T800, 0.0)
+    sched.update_time(1.0)
+    used = sched.limit.tension_n
+    assert used == pytest.approx(T800, abs=10.0)
+    # within the deadband: never a rise, however long it is held
+    sched.update_tension(used + 40.0, 2.0)
+    assert all(sched.update_time(t) == 'hold' for t in np.arange(2.0, 10.0, 0.5))
+    # a dip into the deadband during the hold restarts it
+    assert sched.observe(T1300, 10.0)[0] == 'hold'
+    assert sched.observe(used + 10.0, 10.5)[0] == 'hold'
+    assert sched.observe(T1300 - 500.0, 10.6)[0] == 'hold'
+    assert sched.observe(T1300, 10.8)[0] == 'hold'
+    assert sched.tick(11.55) == ('hold', T1300)  # the dip was in force until 10.6
+    # the rise goes to the lowest reading in force during the hold
+    assert sched.tick(11.6) == ('rise', T1300 - 500.0)
+    # falls act at once on the reading, whatever the hold
+    assert sched.observe(T600, 11.6)[0] == 'fall'
+    # time going backwards restarts the hold
+    sched.update_tension(T800, 20.0)
+    assert sched.tick(5.0)[0] == 'hold'
+    assert sched.tick(5.9)[0] == 'hold'
+
+
+def test_a_ceiling_bounds_the_rise_and_lowers_the_gain_below_it(limits):
+    sched = GainSchedule(ScheduleSettings(rise_hold_s=0.5), limits=limits)
+    sched.update_tension(T800, 0.0)
+    sched.update_time(0.5)
+    at_800 = sched.limit.tension_n
+    sched.hold_rises('check pending')
+    sched.update_tension(T1300, 1.0)
+    assert all(sched.update_time(t) == 'hold' for t in np.arange(1.0, 3.0, 0.1))
+    assert sched.limit.tension_n == at_800
+    assert sched.set_ceiling(None) == ('hold', pytest.approx(math.nan, nan_ok=True))
+    assert sched.update_time(3.0) == 'rise'  # the hold was already covered
+    assert sched.limit.tension_n == pytest.approx(T1300, abs=10.0)
+    kind, tension = sched.set_ceiling(T600, 'the strip shows 600 kgf')
+    assert (kind, tension) == ('fall', T600)
+    sched.apply_limit(limits.limit(sched.params, tension))
+    assert sched.k_applied <= 0.8 * k_crit(build_fe_model(StripParameters()), T600)
+    assert sched.update_time(10.0) == 'hold'  # the reading still says 1300: no rise
+    with pytest.raises(ValueError, match='ceiling'):
+        sched.set_ceiling(math.nan)

@@ -8,9 +8,14 @@ rules of :class:`GainSchedule` (ROS-free, time comes in as ``dt``):
   ``tension_resolution_n``, so the limit used is never above the true one: K_crit grows
   monotonically with T);
 * a rising tension raises it at most at ``rise_rate_n_per_m_s`` [N/m per s], and only once
-  every reading of the last ``rise_hold_s`` is ``rise_deadband_n`` above the tension in
-  use (then to the lowest of them): tension noise cannot make the gain chatter, it
-  settles at the lower envelope of the noise;
+  the tension in force has stayed ``rise_deadband_n`` above the tension in use for the
+  whole last ``rise_hold_s`` (then to the lowest reading in force in that time): tension
+  noise cannot make the gain chatter, it settles at the lower envelope of the noise.  A
+  reading stays in force until the next one, and the hold runs on time, not on
+  messages (:meth:`GainSchedule.tick`): a tension published once, on change only, as a
+  PLC or an OPC UA write does, completes its rise;
+* a ceiling (the tension cross-check, :mod:`strip_model.tension_check`) bounds the
+  tension a rise may go to, and lowers the gain when it is below the one in use;
 * an invalid tension (not finite, not positive, outside [tension_min_n, tension_max_n]) is
   rejected with a reason and the last safe gain stays; a finite reading *below* the range
   additionally lowers the gain to the one of tension_min_n (it never raises it);
@@ -174,7 +179,8 @@ class GainSchedule:
     """The scheduling rules (see the module docstring); ROS-free, time enters as dt [s].
 
     Typical use: ``update_tension(T, t)`` per reading (computing K_crit when needed,
-    about 50 ms at the default mesh, cached) and ``advance(dt)`` to ramp a rising gain.
+    about 50 ms at the default mesh, cached), ``update_time(t)`` periodically (completes
+    a rise whose hold has elapsed) and ``advance(dt)`` to ramp a rising gain.
     A caller that must not block uses ``observe(T, t)`` (cheap), then on 'fall'
     ``fall_at_once(T)`` (a cached conservative limit), and ``apply_limit(...)`` once a
     worker has computed ``limits.limit(params, T)``; a result overtaken by a later fall
@@ -190,7 +196,10 @@ class GainSchedule:
         self.tension_n = math.nan
         self.cap: float | None = None
         self.rejected = 0
-        self._window: deque = deque()
+        self._window: deque = deque()  # (t [s], reading [N]) in force during the hold
+        self._rising_to_n = -math.inf  # grid tension of the rise last returned
+        self.ceiling_n: float | None = None  # highest tension a rise may go to [N]
+        self.ceiling_reason = ''
         first = self.limits.limit(self.params, self.settings.tension_min_n)
         self._safe_tension_n = first.tension_n
         self._set_limit(first)
@@ -236,9 +245,11 @@ class GainSchedule:
         """Record a tension reading [N] at time t [s]; returns (action, tension for K_crit).
 
         action: 'reject' (invalid; see :meth:`reject`), 'hold', 'fall' (lower the gain at
-        once: the reading's grid tension is below the one in use) or 'rise' (the lowest
-        reading of the last ``rise_hold_s`` is ``rise_deadband_n`` above the one in use).
-        Changes no gain: the caller computes the limit and calls :meth:`apply_limit`.
+        once: the reading's grid tension is below the one in use) or 'rise' (see
+        :meth:`tick`).  A reading stays in force until the next one (a latched, on-change
+        topic: a PLC or an OPC UA write publishes a tension once), so a rise needs no
+        further reading: :meth:`tick` completes it when the hold has elapsed.  Changes no
+        gain: the caller computes the limit and calls :meth:`apply_limit`.
         """
         try:
             value = self.validate_tension(tension_n)
@@ -248,21 +259,69 @@ class GainSchedule:
         if self._window and t_s < self._window[-1][0]:
             self._window.clear()  # time jumped back
         self._window.append((t_s, value))
-        hold = self.settings.rise_hold_s
-        while self._window[0][0] < t_s - hold:
-            self._window.popleft()
         self.tension_n = value
         used = self.limit.tension_n
         if self.limits.grid(value) < min(used, self._safe_tension_n) - 1e-9:
             self._safe_tension_n = self.limits.grid(value)
+            self._rising_to_n = -math.inf
+            self._prune(t_s)
             return 'fall', value
-        covered = t_s - self._window[0][0] >= 0.9 * hold
+        return self.tick(t_s)
+
+    def _prune(self, t_s: float) -> None:
+        """Keep the readings in force during [t - rise_hold_s, t]: the newest one at or
+        before t - hold (it was still in force then) and every later one."""
+        start = t_s - self.settings.rise_hold_s
+        while len(self._window) > 1 and self._window[1][0] <= start + 1e-9:
+            self._window.popleft()
+
+    def tick(self, t_s: float) -> tuple[str, float]:
+        """Decide a rise on time alone: ('rise', T) once the tension in force has stayed
+        ``rise_deadband_n`` above the one in use for the whole last ``rise_hold_s``
+        (then T is the lowest reading in force during that time), else ('hold', last).
+
+        Call it periodically (the node's timer) with the present time t [s]; a rise is
+        returned once per new tension (again only when a still higher one is held)."""
+        t_s = float(t_s)
+        if not self._window:
+            return 'hold', self.tension_n
+        if t_s < self._window[-1][0]:
+            self._window.clear()  # time jumped back: the hold starts again
+            return 'hold', self.tension_n
+        self._prune(t_s)
+        hold = self.settings.rise_hold_s
+        covered = self._window[0][0] <= t_s - hold + 1e-9
         lowest = min(v for _, v in self._window)
-        if covered and lowest >= used + self.settings.rise_deadband_n and \
+        if self.ceiling_n is not None:
+            lowest = min(lowest, self.ceiling_n)
+        used = max(self.limit.tension_n, self._rising_to_n)
+        if covered and lowest >= self.limit.tension_n + self.settings.rise_deadband_n and \
                 self.limits.grid(lowest) > used + 1e-9:
             self._safe_tension_n = self.limits.grid(lowest)
+            self._rising_to_n = self._safe_tension_n
             return 'rise', lowest
-        return 'hold', value
+        return 'hold', self.tension_n
+
+    def set_ceiling(self, tension_n: float | None, reason: str = '') -> tuple[str, float]:
+        """Bound the tension the gain may be scheduled for (the tension cross-check), or
+        clear the bound (None).  A rise goes at most to the bound; a bound below the
+        tension in use returns ('fall', bound): lower the gain as for a falling reading
+        (:meth:`fall_at_once`, then the exact limit).  Else ('hold', nan)."""
+        if tension_n is None:
+            self.ceiling_n, self.ceiling_reason = None, ''
+            return 'hold', math.nan
+        value = _number('ceiling tension [N]', tension_n, 0.0, 1e7)
+        self.ceiling_n, self.ceiling_reason = value, reason
+        grid = self.limits.grid(max(value, self.settings.tension_min_n))
+        if grid < min(self.limit.tension_n, self._safe_tension_n) - 1e-9:
+            self._safe_tension_n = grid
+            self._rising_to_n = -math.inf
+            return 'fall', max(value, self.settings.tension_min_n)
+        return 'hold', math.nan
+
+    def hold_rises(self, reason: str = '') -> None:
+        """No rise above the tension in use until the bound changes (a pending check)."""
+        self.set_ceiling(self.limit.tension_n, reason)
 
     def reject(self, tension_n) -> str:
         """Count a rejected reading and return the reason; the gain stays.
@@ -284,6 +343,7 @@ class GainSchedule:
             floor = self.limits.limit(self.params, self.settings.tension_min_n)
             if floor.tension_n < self.limit.tension_n:
                 self._safe_tension_n = floor.tension_n
+                self._rising_to_n = -math.inf
                 self.apply_limit(floor, 'tension below range: gain of the lowest tension')
                 return (f'{reason}; below the range: K_PPF lowered to {self.k_applied:.1f} '
                         'N/m, the gain of the lowest configured tension')
@@ -304,6 +364,14 @@ class GainSchedule:
         elif kind in ('fall', 'rise'):
             self.apply_limit(self.limits.limit(self.params, tension),
                              f'tension {kind} to {tension:.1f} N')
+        return kind
+
+    def update_time(self, t_s: float) -> str:
+        """tick() and apply synchronously: completes a rise whose hold has elapsed."""
+        kind, tension = self.tick(t_s)
+        if kind == 'rise':
+            self.apply_limit(self.limits.limit(self.params, tension),
+                             f'tension rise to {tension:.1f} N')
         return kind
 
     # --- coil, time, cap ----------------------------------------------------------------
