@@ -204,3 +204,26 @@ def test_bad_tension_is_rejected_and_out_of_range_clamped(sim):
         sim.set_tension(float('nan'))
     assert sim.set_tension(1e5) == pytest.approx(sim.config.tension_max_n)
     sim.set_tension(T600)
+
+
+def test_the_tension_reading_is_separate_from_the_true_tension(quiet):
+    """The meter's reading (scale, offset, a faulty override) never moves the dynamics."""
+    sim = quiet
+    sim.set_tension(T600)
+    assert sim.tension_reading_n == pytest.approx(T600)
+    before = sim.plant.ad.copy()
+    sim.update_settings(tension_reading_override_n=kgf_to_n(1300))
+    assert sim.tension_reading_n == pytest.approx(kgf_to_n(1300))
+    assert sim.tension_n == pytest.approx(T600)
+    np.testing.assert_array_equal(sim.plant.ad, before)
+    sim.update_settings(tension_reading_override_n=0.0, tension_reading_scale=1.05,
+                        tension_reading_offset_n=-20.0)
+    assert sim.tension_reading_n == pytest.approx(1.05 * T600 - 20.0)
+    sim.set_tension(kgf_to_n(2000))  # beyond the modelled range: clamped dynamics,
+    assert sim.tension_n == pytest.approx(sim.config.tension_max_n)
+    assert sim.tension_reading_n == pytest.approx(1.05 * kgf_to_n(2000) - 20.0)  # true reading
+    for bad in (dict(tension_reading_scale=0.0), dict(tension_reading_override_n=-1.0),
+                dict(tension_reading_offset_n=math.nan)):
+        with pytest.raises(ValueError, match='tension_reading'):
+            sim.update_settings(**bad)
+    sim.update_settings(tension_reading_scale=1.0, tension_reading_offset_n=0.0)

@@ -115,6 +115,9 @@ class RuntimeSettings:
     sensor_offset_m: tuple = (0.0, 0.0, 0.0, 0.0, 0.0)
     sensor_fault_channel: int = 0
     command_timeout_s: float = 0.05
+    tension_reading_scale: float = 1.0
+    tension_reading_offset_n: float = 0.0
+    tension_reading_override_n: float = 0.0
 
     RANGES = {
         'eccentricity_amplitude_n': (0.0, 200.0),
@@ -124,6 +127,9 @@ class RuntimeSettings:
         'crossbow_depth_m': (-0.01, 0.01),
         'sensor_noise_m': (0.0, 1e-3),
         'command_timeout_s': (1e-4, 10.0),
+        'tension_reading_scale': (0.1, 10.0),
+        'tension_reading_offset_n': (-1e5, 1e5),
+        'tension_reading_override_n': (0.0, 2e5),
     }
 
     def validated(self, **changes) -> 'RuntimeSettings':
@@ -234,6 +240,7 @@ class StripSimulation:
         self.plant = DiscreteStripPlant(self.reduced, self._clamped(t0), c.internal_step_s,
                                         (c.tension_min_n, c.tension_max_n),
                                         c.tension_grid_rtol)
+        self.true_tension_n = float(validate_tension(t0))  # the line's, before clamping
         # crossbow load scale per metre of bow depth at the reference tension
         self._crossbow_per_m = 1.0 / dist.crossbow_depth_per_unit(
             self.model, loads['crossbow'], c.crossbow_reference_tension_n)
@@ -265,9 +272,22 @@ class StripSimulation:
         return self.plant.tension_n
 
     def set_tension(self, tension_n: float) -> float:
-        """Follow the line tension [N]; ValueError if not finite and positive.  Returns the
-        tension used (clamped to the modelled range)."""
-        return self.plant.set_tension(self._clamped(tension_n))
+        """Follow the line's true tension [N]; ValueError if not finite and positive.
+        Returns the tension used (clamped to the modelled range)."""
+        used = self.plant.set_tension(self._clamped(tension_n))
+        self.true_tension_n = float(tension_n)
+        return used
+
+    @property
+    def tension_reading_n(self) -> float:
+        """What the line's tension meter reports [N]: ``tension_reading_override_n`` when
+        it is set (> 0: a faulty reading, the scenario's ``tension_reading_kgf``), else
+        ``tension_reading_scale`` x true tension + ``tension_reading_offset_n`` (a load
+        cell's calibration error).  The dynamics always use the true tension."""
+        s = self.settings
+        if s.tension_reading_override_n > 0:
+            return float(s.tension_reading_override_n)
+        return s.tension_reading_scale * self.true_tension_n + s.tension_reading_offset_n
 
     def _clamped(self, tension_n: float) -> float:
         c = self.config

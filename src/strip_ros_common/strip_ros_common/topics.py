@@ -22,7 +22,13 @@ DISPLACEMENT_TRUE = '/strip/displacement_true'
 (no noise, no offset), velocity [m/s].  For analysis only."""
 
 TENSION = '/strip/tension'
-"""std_msgs/Float64: line tension [N] from the tension meter (or the scenario)."""
+"""std_msgs/Float64: line tension [N] as the tension meter reads it (the PLC, an OPC UA
+write; in simulation strip_sim's meter model).  Latched, published on change."""
+
+TENSION_TRUE = '/strip/tension_true'
+"""std_msgs/Float64: the strip's true tension [N], simulation only: the scenario (the
+line's bridles) publishes it and strip_sim's dynamics follow it, so a faulty reading on
+/strip/tension does not move the simulated strip.  Latched."""
 
 COIL = '/strip/coil'
 """std_msgs/Float64MultiArray: data = [width_m, thickness_m] of the coil in the line."""

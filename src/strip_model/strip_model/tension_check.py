@@ -1,0 +1,594 @@
+"""Cross-check of the reported line tension against the strip's own first resonance.
+
+The first natural frequency of the span rises with the tension (about as sqrt(T): 7.32 Hz
+at 600 kgf, 10.61 Hz at 1300 kgf, Table 2), and the line's own disturbances (air-knife
+turbulence, roll eccentricity) keep it visible in the gap signals.  The check compares
+what the strip shows with what the model predicts for the tension the line reports:
+
+* :class:`ResonancePredictor`: the peak frequency [Hz] of the *closed loop's* response of
+  the mean gap to a uniform pressure on the span, from the reduced strip model (Krylov,
+  eqs. 14-18, basis merged over the tension range so the stiffness is affine in T) with
+  the present K_PPF, PPF filter (eq. 23) and integral gain (eq. 52).  The loop matters:
+  PPF with a 5 Hz filter stiffens the modes above the filter, so at 600 kgf and
+  K_PPF = 1998 N/m the first resonance is at 8.2 Hz, not at the open-loop 7.32 Hz;
+* :class:`ResonanceEstimator`: the measured peak from blocks of gap samples (mean over the
+  channels, which keeps the symmetric first mode and cancels the antisymmetric ones;
+  decimated by block means to 100 Hz; Hann-windowed periodogram of the data since the
+  last change, zero-padded; spectral lines such as the roll eccentricity removed by a
+  median test; peak refined by a parabola on the log spectrum).  Vectorized numpy work
+  per block, no per-sample Python;
+* :class:`TensionCheck`: the decision.  Agreement when |f_est - f_pred(T_reported)| is
+  within the tolerance; otherwise the tension the strip shows (the lower edge of the
+  model's inverse at f_est - tolerance) and the gain of the lower of the two tensions.
+
+Why a windowed spectrum and not an identifier (e.g. an AR model or subspace fit): the
+gaps carry a strong spectral line (the 5 Hz eccentricity is 20 times the resonance peak
+in power at 600 kgf) next to a broad closed-loop resonance (damping 5-10 %).  An AR model
+spends its poles on the line and its damping estimate is biased by the sensor noise; in
+the periodogram the line stays in 3 bins and a median test removes it, and the peak of a
+resonance is where the model's predicted response peaks, so estimate and prediction are
+the same quantity.  See docs/scheduler.md for the measured spread and the tolerance.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .fem import StripFEModel
+from .krylov import DEFAULT_BETA, reduce
+from .params import kgf_to_n
+
+
+def _finite(name: str, value, low: float, high: float, open_low: bool = False) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f'{name} must be a number, got {value!r}') from None
+    if not math.isfinite(value) or value < low or value > high or (open_low and value == low):
+        raise ValueError(f'{name} must be finite and in {"(" if open_low else "["}{low:g}, '
+                         f'{high:g}], got {value!r}')
+    return value
+
+
+@dataclass(frozen=True)
+class ControlSettings:
+    """The control settings the resonance depends on (SI): K_PPF [N/m], PPF filter
+    frequency [Hz] and damping, integral gain K_int [N/(m s)] (equal on every channel)."""
+
+    k_ppf: float
+    filter_frequency_hz: float = 5.0
+    filter_damping: float = 0.7
+    k_int: float = 0.0
+
+    def __post_init__(self) -> None:
+        _finite('k_ppf [N/m]', self.k_ppf, 0.0, 1e6)
+        _finite('filter_frequency_hz [Hz]', self.filter_frequency_hz, 0.0, 1e4, open_low=True)
+        _finite('filter_damping', self.filter_damping, 0.0, 0.999, open_low=True)
+        _finite('k_int [N/(m s)]', self.k_int, 0.0, 1e6)
+
+
+class ResonancePredictor:
+    """The model's first resonance of the closed loop at a tension and control settings.
+
+    Built once per coil from the FE model: Krylov reduction (q per input) at
+    ``basis_tensions_n``, merged, with the broadband disturbance as an extra input (a
+    uniform pressure over ``disturbance_band_m`` along the strip from the lower roller,
+    full width: the air knife's band of the simulated line), so K_r(T) is affine in T
+    and every tension is one small eigenproblem per block.  ``response(T, controls)`` is
+    |mean y / d| over ``freqs_hz``; ``fit_hz(T, controls, k_neg)`` the resonance fitted
+    to it by :func:`fit_resonance`, exactly as the estimator fits the measurement.  The
+    loop per channel: u = (K_PPF w_f^2 / (s^2 + 2 xi w_f s + w_f^2) - K_int / s + k_neg) y
+    (eqs. 23, 52; k_neg the magnets' negative stiffness acting as positive feedback).
+    """
+
+    def __init__(self, model: StripFEModel, basis_tensions_n=(kgf_to_n(400.0),
+                                                               kgf_to_n(1000.0),
+                                                               kgf_to_n(2000.0)),
+                 q: int = 6, rayleigh_beta: float = DEFAULT_BETA,
+                 disturbance_band_m: tuple = (0.05, 0.15), band_hz: tuple = (4.0, 20.0),
+                 resolution_hz: float = 0.05, cache_size: int = 4096):
+        from .disturbance import band_load_vector
+        entry = band_load_vector(model, *disturbance_band_m)
+        self.reduced = reduce(model, list(basis_tensions_n), q=q,
+                              extra_inputs={'disturbance': entry},
+                              rayleigh_beta=rayleigh_beta)
+        self.n_act = model.inputs.shape[1]
+        self.band_hz = (_finite('band_hz low [Hz]', band_hz[0], 0.0, 1e3, open_low=True),
+                        _finite('band_hz high [Hz]', band_hz[1], band_hz[0], 1e3,
+                                open_low=True))
+        self.freqs_hz = np.arange(self.band_hz[0], self.band_hz[1] + resolution_hz / 2,
+                                  resolution_hz)
+        self._cache: dict = {}
+        self._cache_size = int(cache_size)
+
+    def _plant_response(self, tension_n: float, freqs_hz: np.ndarray):
+        """(G (n_f, n_out, n_act), G_d (n_f, n_out)) of the damped reduced model [m/N]."""
+        import scipy.linalg as sla
+        r = self.reduced
+        s = 2j * np.pi * freqs_hz
+        g = np.zeros((freqs_hz.size, r.n_outputs, r.n_inputs), dtype=complex)
+        for j in range(r.n_inputs):
+            w2, phi = sla.eigh(r.stiffness(j, tension_n), r.masses[j])
+            damp = r.rayleigh_alpha + r.rayleigh_beta * w2
+            residue = (r.outputs[j] @ phi) * (phi.T @ r.inputs[j])[None, :]  # (n_out, q)
+            den = 1.0 / (w2[None, :] + s[:, None] * damp[None, :] + (s * s)[:, None])
+            g[:, :, j] = den @ residue.T
+        return g[:, :, :self.n_act], g[:, :, self.n_act]
+
+    def response(self, tension_n: float, controls: ControlSettings, freqs_hz=None,
+                 k_neg: float = 0.0) -> np.ndarray:
+        """|mean gap displacement / disturbance force| [m/N] at the frequencies [Hz]."""
+        f = self.freqs_hz if freqs_hz is None else np.asarray(freqs_hz, dtype=float)
+        g, g_d = self._plant_response(float(tension_n), f)
+        s = 2j * np.pi * f
+        wf = 2 * np.pi * controls.filter_frequency_hz
+        ppf = wf * wf / (s * s + 2 * controls.filter_damping * wf * s + wf * wf)
+        ctrl = controls.k_ppf * ppf - controls.k_int / s + k_neg  # u = C(s) y per channel
+        loop = np.eye(self.n_act)[None] - g * ctrl[:, None, None]
+        y = np.linalg.solve(loop, g_d[:, :, None])[:, :, 0]
+        return np.abs(y.mean(axis=1))
+
+    def fit_hz(self, tension_n: float, controls: ControlSettings, k_neg: float = 0.0) -> float:
+        """Resonance [Hz] fitted to the predicted response (cached per 1 N, 1 N/m)."""
+        key = (round(float(tension_n)), round(controls.k_ppf), controls.filter_frequency_hz,
+               controls.filter_damping, round(controls.k_int), round(float(k_neg)))
+        hit = self._cache.get(key)
+        if hit is not None:
+            return hit
+        power = self.response(tension_n, controls, k_neg=k_neg) ** 2
+        fit = fit_resonance(self.freqs_hz, power + 1e-3 * power.max(), self.band_hz)
+        value = math.nan if fit is None else fit[0]
+        if len(self._cache) >= self._cache_size:
+            self._cache.clear()
+        self._cache[key] = value
+        return value
+
+    def curve(self, tensions_n, controls: ControlSettings, k_neg: float = 0.0) -> np.ndarray:
+        """Fitted resonance [Hz] at each tension [N] for the same control settings."""
+        return np.array([self.fit_hz(t, controls, k_neg) for t in tensions_n])
+
+
+def _refined_peak(freqs: np.ndarray, log_power: np.ndarray, i: int) -> float:
+    if 0 < i < freqs.size - 1:
+        a, b, c = log_power[i - 1], log_power[i], log_power[i + 1]
+        den = a - 2 * b + c
+        if den < 0:
+            return float(freqs[i] + 0.5 * (a - c) / den * (freqs[1] - freqs[0]))
+    return float(freqs[i])
+
+
+def remove_lines(x: np.ndarray, fs_hz: float, band_hz: tuple, max_lines: int = 3,
+                 narrowness: float = 30.0, nfft: int = 8192) -> tuple[np.ndarray, list]:
+    """Subtract spectral lines (sinusoids: roll eccentricity, mains) from x.
+
+    A peak of the Hann periodogram in ``band_hz`` is a line when its power exceeds
+    ``narrowness`` times the power 3 resolution bins (3 fs/n) to either side: a Hann
+    window's line has fallen by more than 40 dB there, a resonance of 2 % damping or
+    more by less than 10 dB at the windows used here.  Each line is fitted by least
+    squares (sine and cosine at the refined frequency) and subtracted.  Returns
+    (cleaned x, line frequencies [Hz])."""
+    n = x.size
+    t = np.arange(n) / fs_hz
+    window = np.hanning(n)
+    freqs = np.fft.rfftfreq(nfft, 1.0 / fs_hz)
+    band = (freqs >= band_hz[0]) & (freqs <= band_hz[1])
+    if n < 8 or not np.any(band):
+        return x, []
+    offset = 3.0 * fs_hz / n
+    lines = []
+    for _ in range(max_lines):
+        power = np.abs(np.fft.rfft(x * window, nfft)) ** 2
+        i = int(np.flatnonzero(band)[np.argmax(power[band])])
+        side = max(power[np.searchsorted(freqs, max(freqs[i] - offset, 0.0))],
+                   power[min(np.searchsorted(freqs, freqs[i] + offset), freqs.size - 1)])
+        if power[i] < narrowness * side:
+            break
+        f_line = _refined_peak(freqs, np.log(power + 1e-300), i)
+        basis = np.column_stack([np.sin(2 * np.pi * f_line * t), np.cos(2 * np.pi * f_line * t)])
+        coef, *_ = np.linalg.lstsq(basis, x, rcond=None)
+        x = x - basis @ coef
+        lines.append(f_line)
+    return x, lines
+
+
+def welch_spectrum(x: np.ndarray, fs_hz: float, segment: int, nfft: int = 2048):
+    """(freqs [Hz], mean Hann periodogram of half-overlapping segments [m^2 per bin])."""
+    segment = min(segment, x.size)
+    step = max(segment // 2, 1)
+    window = np.hanning(segment)
+    starts = range(0, x.size - segment + 1, step)
+    segs = np.stack([x[i:i + segment] - x[i:i + segment].mean() for i in starts])
+    power = np.abs(np.fft.rfft(segs * window, nfft, axis=1)) ** 2
+    return np.fft.rfftfreq(nfft, 1.0 / fs_hz), power.mean(axis=0)
+
+
+def fit_resonance(freqs: np.ndarray, power: np.ndarray, band_hz: tuple):
+    """Least-squares fit of log power to a single resonance plus a white floor,
+    A / ((f_r^2 - f^2)^2 + (2 zeta f_r f)^2) + floor, in ``band_hz``.
+
+    Returns (f_r [Hz], zeta, prominence = fitted peak / floor, residual spread = std of
+    the log-power residuals), or None when the band
+    has no usable data.  The same fit is applied to the model's predicted response
+    (:meth:`TensionCheck.predicted_hz`), so shape differences between a pure resonance
+    and the closed loop cancel between estimate and prediction."""
+    from scipy.optimize import least_squares
+
+    sel = (freqs >= band_hz[0]) & (freqs <= band_hz[1]) & (power > 0)
+    if np.count_nonzero(sel) < 8:
+        return None
+    f, p = freqs[sel], power[sel]
+    log_p = np.log(p)
+    i = int(np.argmax(log_p))
+    f0 = float(np.clip(f[i], band_hz[0] * 1.001, band_hz[1] * 0.999))
+    zeta0 = 0.07
+    floor0 = float(np.median(p)) * 0.3
+
+    def residual(theta):
+        log_a, fr, zeta, log_floor = theta
+        shape = np.exp(log_a) / ((fr * fr - f * f) ** 2 + (2 * zeta * fr * f) ** 2)
+        return np.log(shape + np.exp(log_floor)) - log_p
+
+    theta0 = [math.log(p[i] * (2 * zeta0 * f0 * f0) ** 2), f0, zeta0, math.log(floor0)]
+    lo = [-np.inf, band_hz[0], 0.005, -np.inf]
+    hi = [np.inf, band_hz[1], 0.5, np.inf]
+    try:
+        fit = least_squares(residual, theta0, bounds=(lo, hi), x_scale='jac', max_nfev=200)
+    except (ValueError, np.linalg.LinAlgError):
+        return None
+    log_a, fr, zeta, log_floor = fit.x
+    peak = math.exp(log_a) / ((2 * zeta * fr * fr) ** 2 * (1 - zeta * zeta))
+    spread = float(np.std(fit.fun))
+    return float(fr), float(zeta), float(peak / math.exp(log_floor)), spread
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """The strip's first resonance as measured: f_r [Hz], damping, prominence (fitted peak
+    over the floor), the data span [s] and the mean K_PPF [N/m] over it, the spectral
+    lines removed [Hz]."""
+
+    frequency_hz: float
+    damping: float
+    prominence: float
+    span_s: float
+    k_ppf_mean: float
+    lines_hz: tuple = ()
+    residual: float = 0.0  # std of the fit's log-power residuals
+
+
+class ResonanceEstimator:
+    """Measured first resonance of the strip from blocks of gap displacements.
+
+    ``add(w, t_end, k_ppf)`` takes a block (n, channels) of displacements [m] at the
+    sample period (NaN = a lost reading: that channel is left out of the mean of that
+    sample; a sample with none is held from the previous one), ends at time t_end [s]
+    and was controlled with K_PPF = k_ppf [N/m].  The mean over the channels is
+    decimated by block means of ``decimation`` samples (a boxcar: its nulls at multiples
+    of the output rate fold nothing onto 0-10 Hz) into a ring of ``max_span_s``.
+    ``estimate(since_s)`` fits the data after since_s (at least ``window_s`` of it; the
+    newest ``window_s`` when there is more) and returns an :class:`Estimate` or None.
+    """
+
+    def __init__(self, sample_period_s: float = 1e-3, decimation: int = 10,
+                 window_s: float = 5.0, segment_s: float = 2.0,
+                 band_hz: tuple = (4.0, 20.0), max_span_s: float = 20.0):
+        self.sample_period_s = _finite('sample_period_s [s]', sample_period_s, 0.0, 1.0,
+                                       open_low=True)
+        if not isinstance(decimation, int) or decimation < 1:
+            raise ValueError(f'decimation must be a positive integer, got {decimation!r}')
+        self.decimation = decimation
+        self.fs_hz = 1.0 / (sample_period_s * decimation)
+        self.window_s = _finite('window_s [s]', window_s, 0.5, 600.0)
+        self.segment_s = _finite('segment_s [s]', segment_s, 0.2, self.window_s)
+        self.band_hz = (float(band_hz[0]), float(band_hz[1]))
+        if not 0 < self.band_hz[0] < self.band_hz[1] < self.fs_hz / 2:
+            raise ValueError(f'band_hz must be 0 < low < high < {self.fs_hz / 2:g} Hz, '
+                             f'got {band_hz!r}')
+        size = int(math.ceil(max(max_span_s, self.window_s) * self.fs_hz)) + 1
+        self._values = np.zeros(size)
+        self._times = np.full(size, -np.inf)
+        self._gains = np.zeros(size)
+        self._count = 0  # decimated samples written
+        self._pending = np.zeros((0,))
+        self._last = 0.0
+        self._last_t = -math.inf
+
+    def reset(self) -> None:
+        """Forget every sample (time jumped back, a new coil)."""
+        self._times[:] = -np.inf
+        self._count = 0
+        self._pending = np.zeros((0,))
+        self._last_t = -math.inf
+
+    def add(self, w_m, t_end_s: float, k_ppf: float) -> None:
+        w = np.asarray(w_m, dtype=float)
+        if w.ndim == 1:
+            w = w[:, None]
+        t_end_s = float(t_end_s)
+        if t_end_s < self._last_t:
+            self.reset()
+        self._last_t = t_end_s
+        valid = np.isfinite(w)
+        counts = valid.sum(axis=1)
+        mean = np.where(counts > 0, np.where(valid, w, 0.0).sum(axis=1)
+                        / np.maximum(counts, 1), np.nan)
+        if np.isnan(mean).any():  # hold the last good value over samples with no channel
+            good = np.flatnonzero(~np.isnan(mean))
+            if good.size == 0:
+                mean[:] = self._last
+            else:
+                idx = np.maximum.accumulate(np.where(~np.isnan(mean),
+                                                     np.arange(mean.size), -1))
+                mean = np.where(idx >= 0, mean[np.maximum(idx, 0)], self._last)
+        self._last = float(mean[-1])
+        data = np.concatenate([self._pending, mean])
+        n_out = data.size // self.decimation
+        self._pending = data[n_out * self.decimation:]
+        if n_out == 0:
+            return
+        out = data[:n_out * self.decimation].reshape(n_out, self.decimation).mean(axis=1)
+        dt = self.sample_period_s * self.decimation
+        times = t_end_s - (self._pending.size * self.sample_period_s) \
+            - dt * np.arange(n_out - 1, -1, -1)
+        size = self._values.size
+        idx = (self._count + np.arange(n_out)) % size
+        self._values[idx] = out
+        self._times[idx] = times
+        self._gains[idx] = float(k_ppf)
+        self._count += n_out
+
+    def span_since(self, since_s: float) -> float:
+        """Seconds of data held after since_s."""
+        times = self._times[np.isfinite(self._times)]
+        if times.size == 0:
+            return 0.0
+        newer = times[times > since_s]
+        return float(newer.size / self.fs_hz)
+
+    def estimate(self, since_s: float = -math.inf) -> Estimate | None:
+        size = self._values.size
+        n = min(self._count, size)
+        if n == 0:
+            return None
+        order = (self._count - n + np.arange(n)) % size
+        times, values, gains = self._times[order], self._values[order], self._gains[order]
+        keep = times > since_s
+        need = int(round(self.window_s * self.fs_hz))
+        if np.count_nonzero(keep) < need:
+            return None
+        x = values[keep][-need:]
+        k_mean = float(gains[keep][-need:].mean())
+        x = x - x.mean()
+        x, lines = remove_lines(x, self.fs_hz, self.band_hz)
+        freqs, power = welch_spectrum(x, self.fs_hz, int(round(self.segment_s * self.fs_hz)))
+        fit = fit_resonance(freqs, power, self.band_hz)
+        if fit is None:
+            return None
+        return Estimate(frequency_hz=fit[0], damping=fit[1], prominence=fit[2],
+                        span_s=need / self.fs_hz, k_ppf_mean=k_mean, lines_hz=tuple(lines),
+                        residual=fit[3])
+
+
+# --- the cross-check ---------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class TensionCheckSettings:
+    """Rules of the cross-check (SI units).
+
+    ``window_s``: data [s] an estimate needs, all of it taken after the last change of
+    the reading; ``segment_s``: Welch segment [s]; ``tolerance``: largest relative
+    difference |f_est - f_pred| / f_pred that agrees.  Measured with a 5 s window
+    (bench/bench_tension_check.py, 55 estimates per tension on the simulated line): spread
+    (1 sigma) 3.2 / 2.4 / 1.7 % of f and bias +1.5 / +1.9 / +0.9 % at 600 / 800 / 1300
+    kgf, so 0.10 is 2.7 sigma plus the bias at 600 kgf and more than 3.3 sigma above it;
+    since f ~ T^0.36-0.39 (closed loop) it lets a reading through that is at most about
+    30 % high, where K_PPF = 0.8 K_crit(reading) reaches about K_crit(true): every larger
+    error is caught;
+    ``min_prominence``: fitted peak over floor below which the resonance counts as not
+    visible (without broadband excitation the fit gives at most 3.8); ``band_hz``: where
+    the first resonance is looked for; ``change_fraction``: a change of the reading by
+    more than this fraction restarts the data; ``period_s``: interval between verdicts
+    [s]; ``report_after_s``: a disagreement is reported (WARN) once it has lasted this
+    long (the gain is held from the first disagreeing verdict).
+    """
+
+    enabled: bool = True
+    window_s: float = 5.0
+    segment_s: float = 2.0
+    tolerance: float = 0.10
+    min_prominence: float = 8.0
+    band_hz: tuple = (4.0, 20.0)
+    change_fraction: float = 0.02
+    period_s: float = 1.0
+    report_after_s: float = 1.5
+
+    def __post_init__(self) -> None:
+        _finite('window_s [s]', self.window_s, 0.5, 600.0)
+        _finite('segment_s [s]', self.segment_s, 0.2, self.window_s)
+        _finite('tolerance', self.tolerance, 0.0, 1.0, open_low=True)
+        _finite('min_prominence', self.min_prominence, 1.0, 1e6)
+        lo, hi = (tuple(self.band_hz) + (None, None))[:2]
+        _finite('band_hz low [Hz]', lo, 0.0, 49.0, open_low=True)
+        _finite('band_hz high [Hz]', hi, lo, 49.0, open_low=True)
+        _finite('change_fraction', self.change_fraction, 0.0, 1.0)
+        _finite('period_s [s]', self.period_s, 0.01, 600.0)
+        _finite('report_after_s [s]', self.report_after_s, 0.0, 3600.0)
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """One cross-check: ``state`` 'agree', 'disagree', 'pending' (not yet ``window_s``
+    of data since the reading changed), 'unseen' (no resonance visible: too little
+    excitation) or 'off'.  Frequencies [Hz], tensions [N]; ``tension_shown_n`` is the
+    tension whose predicted resonance is the measured one, ``tension_range_n`` the range
+    the tolerance allows; ``ceiling_n`` the highest tension the gain may be scheduled
+    for (None: the reading's rules alone)."""
+
+    state: str
+    time_s: float
+    reported_n: float
+    message: str
+    frequency_hz: float = math.nan
+    predicted_hz: float = math.nan
+    tolerance_hz: float = math.nan
+    tension_shown_n: float = math.nan
+    tension_range_n: tuple = (math.nan, math.nan)
+    ceiling_n: float | None = None
+    k_ppf: float = math.nan
+    compute_s: float = 0.0
+
+
+class TensionCheck:
+    """The cross-check of the reported tension against the strip's resonance.
+
+    Cheap calls (node thread): :meth:`add_gaps` per block of gap displacements,
+    :meth:`note_reading` per valid tension reading, :meth:`due` to ask whether a verdict
+    is due.  The verdict (:meth:`evaluate`: the fit, one prediction, on disagreement a
+    bisection of the model's curve; 20-100 ms) can run in a worker thread: it reads a
+    snapshot of the data taken by :meth:`snapshot`.
+
+    Decision (``tension_in_use_n`` the tension the gain is scheduled for now):
+
+    * agree: |f_est - f_pred(T_reported)| <= tolerance f_pred -> no ceiling;
+    * pending or unseen -> ceiling = the tension in use (a rise waits; nothing falls);
+    * disagree -> ceiling = min(T_reported, T_strip): T_strip is the tension in use
+      while the strip is consistent with it or shows more, else the tension it shows
+      (the gain falls to that limit).  The gain never rises on a disagreement.
+    """
+
+    def __init__(self, predictor: ResonancePredictor,
+                 settings: TensionCheckSettings | None = None,
+                 sample_period_s: float = 1e-3, tension_range_n: tuple = (
+                     kgf_to_n(400.0), kgf_to_n(2000.0))):
+        self.settings = settings or TensionCheckSettings()
+        self.predictor = predictor
+        s = self.settings
+        self.estimator = ResonanceEstimator(sample_period_s=sample_period_s,
+                                            decimation=max(1, int(round(0.01 /
+                                                                        sample_period_s))),
+                                            window_s=s.window_s, segment_s=s.segment_s,
+                                            band_hz=s.band_hz,
+                                            max_span_s=s.window_s + 2.0)
+        self.tension_range_n = (float(tension_range_n[0]), float(tension_range_n[1]))
+        self.reference_n = math.nan  # reading the data window started with
+        self.since_s = -math.inf  # data before this time predates the reading
+        self.last_verdict: Verdict | None = None
+        self._last_eval_s = -math.inf
+        self._disagree_since: float | None = None
+        self._buffer = np.zeros((0, 0))
+
+    # --- cheap, per message -------------------------------------------------------------
+    def add_gaps(self, w_m, t_end_s: float, k_ppf: float) -> None:
+        """A block of displacements w [m] (n x channels) ending at t_end [s], K_PPF [N/m]."""
+        if t_end_s < self.estimator._last_t:
+            self.since_s = -math.inf
+        self.estimator.add(w_m, t_end_s, k_ppf)
+
+    def note_reading(self, tension_n: float, t_s: float) -> None:
+        """A valid reading [N] at t [s]: a change beyond ``change_fraction`` restarts the
+        data (the strip's resonance before it belongs to another tension)."""
+        ref = self.reference_n
+        if not math.isfinite(ref) or abs(tension_n - ref) > self.settings.change_fraction * ref:
+            self.reference_n = float(tension_n)
+            self.since_s = float(t_s)
+            self._last_eval_s = -math.inf  # a verdict as soon as the window is full
+
+    def restart(self, t_s: float) -> None:
+        """Data before t [s] no longer describes the loop (new coil, new filter)."""
+        self.since_s = float(t_s)
+        self._last_eval_s = -math.inf
+
+    def due(self, t_s: float) -> bool:
+        if not self.settings.enabled:
+            return False
+        if self.estimator.span_since(self.since_s) < self.settings.window_s:
+            return False
+        return t_s - self._last_eval_s >= self.settings.period_s - 1e-9
+
+    def pending(self, reported_n: float, t_s: float, tension_in_use_n: float) -> Verdict:
+        """The verdict while there is not yet a full window since the reading changed."""
+        span = self.estimator.span_since(self.since_s)
+        return Verdict('pending', t_s, reported_n,
+                       f'tension cross-check pending: {span:.1f} of '
+                       f'{self.settings.window_s:g} s of gap data since the reading '
+                       f'changed to {reported_n:.0f} N', ceiling_n=tension_in_use_n)
+
+    # --- the verdict -------------------------------------------------------------------
+    def evaluate(self, reported_n: float, controls: ControlSettings, tension_in_use_n: float,
+                 t_s: float, k_neg: float = 0.0) -> Verdict:
+        """Estimate, predict and decide (see the class docstring)."""
+        import time as _time
+        start = _time.perf_counter()
+        s = self.settings
+        self._last_eval_s = float(t_s)
+        if not s.enabled:
+            return self._keep(Verdict('off', t_s, reported_n, 'tension cross-check off'))
+        est = self.estimator.estimate(self.since_s)
+        if est is None:
+            return self._keep(self.pending(reported_n, t_s, tension_in_use_n))
+        k = est.k_ppf_mean
+        ctrl = ControlSettings(k, controls.filter_frequency_hz, controls.filter_damping,
+                               controls.k_int)
+        f_est = est.frequency_hz
+        margin_hz = 0.5
+        if est.prominence < s.min_prominence or not \
+                s.band_hz[0] + margin_hz <= f_est <= s.band_hz[1] - margin_hz:
+            return self._keep(Verdict(
+                'unseen', t_s, reported_n,
+                f"tension cross-check: the strip's first resonance is not visible in the "
+                f'gaps (peak {est.prominence:.1f} x the floor, {s.min_prominence:g} needed; '
+                'too little excitation); a rise of the gain waits', frequency_hz=f_est,
+                ceiling_n=tension_in_use_n, k_ppf=k,
+                compute_s=_time.perf_counter() - start))
+        f_pred = self.predictor.fit_hz(reported_n, ctrl, k_neg)
+        tol = s.tolerance * f_pred
+        if abs(f_est - f_pred) <= tol:
+            self._disagree_since = None
+            return self._keep(Verdict(
+                'agree', t_s, reported_n,
+                f'tension cross-check: reported {reported_n:.0f} N agrees with the strip '
+                f'(resonance {f_est:.2f} Hz, predicted {f_pred:.2f} +- {tol:.2f} Hz at '
+                f'K_PPF {k:.0f} N/m)', f_est, f_pred, tol, reported_n, ceiling_n=None,
+                k_ppf=k, compute_s=_time.perf_counter() - start))
+        shown = self._invert(f_est, ctrl, k_neg)
+        lo_t = self._invert(f_est - tol, ctrl, k_neg)
+        hi_t = self._invert(f_est + tol, ctrl, k_neg)
+        strip = tension_in_use_n if hi_t >= tension_in_use_n else shown
+        ceiling = min(reported_n, strip)
+        if self._disagree_since is None:
+            self._disagree_since = float(t_s)
+        return self._keep(Verdict(
+            'disagree', t_s, reported_n,
+            f'tension reading and strip disagree: the reported {reported_n:.0f} N '
+            f'({reported_n / 9.80665:.0f} kgf) predicts a first resonance of {f_pred:.2f} '
+            f'+- {tol:.2f} Hz at K_PPF {k:.0f} N/m, the gaps show {f_est:.2f} Hz, about '
+            f'{shown:.0f} N ({shown / 9.80665:.0f} kgf); K_PPF held at the limit of '
+            f'{ceiling:.0f} N', f_est, f_pred, tol, shown, (lo_t, hi_t), ceiling, k,
+            _time.perf_counter() - start))
+
+    def reportable(self, verdict: Verdict) -> bool:
+        """True when a disagreement has lasted ``report_after_s`` (WARN on /diagnostics)."""
+        return verdict.state == 'disagree' and self._disagree_since is not None and \
+            verdict.time_s - self._disagree_since >= self.settings.report_after_s - 1e-9
+
+    def _keep(self, verdict: Verdict) -> Verdict:
+        if verdict.state != 'disagree':
+            self._disagree_since = None
+        self.last_verdict = verdict
+        return verdict
+
+    def _invert(self, f_hz: float, ctrl: ControlSettings, k_neg: float) -> float:
+        """Tension [N] in the configured range whose predicted resonance is f [Hz]:
+        interpolated on the model's curve at 17 tensions (geometric steps of 10 % on
+        400-2000 kgf; the curve is monotone and smooth, f ~ T^0.4); the range ends
+        when f is outside it."""
+        lo, hi = self.tension_range_n
+        grid = np.geomspace(lo, hi, 17)
+        curve = self.predictor.curve(grid, ctrl, k_neg)
+        ok = np.isfinite(curve)
+        if np.count_nonzero(ok) < 2:
+            return lo
+        return float(np.interp(f_hz, curve[ok], grid[ok]))

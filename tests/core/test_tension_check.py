@@ -1,0 +1,185 @@
+"""Tension cross-check: estimator, closed-loop prediction, decision (strip_model.tension_check)."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.signal import lfilter
+from strip_model.control import ChannelController, ChannelSettings
+from strip_model.fem import build_fe_model
+from strip_model.params import kgf_to_n
+from strip_model.simulation import PlantConfig, StripSimulation
+from strip_model.tension_check import (
+    ControlSettings,
+    ResonanceEstimator,
+    ResonancePredictor,
+    TensionCheck,
+    TensionCheckSettings,
+    remove_lines,
+)
+
+T400, T600, T1300, T1500 = (kgf_to_n(v) for v in (400, 600, 1300, 1500))
+K600 = 0.8 * 2498.2  # the scheduler's gain at 600 kgf
+CONTROLS = ControlSettings(K600, 5.0, 0.7, 5000.0)  # the line's defaults (line.yaml)
+
+
+def resonance_noise(f0_hz, zeta, seconds, seed=1, fs=1000.0):
+    """White noise through a resonance (impulse invariance), 10 um RMS."""
+    rng = np.random.default_rng(seed)
+    w0 = 2 * np.pi * f0_hz
+    r, th = math.exp(-zeta * w0 / fs), w0 * math.sqrt(1 - zeta * zeta) / fs
+    x = lfilter([1.0], [1.0, -2 * r * math.cos(th), r * r], rng.standard_normal(int(seconds * fs)))
+    return x / x.std() * 10e-6
+
+
+@pytest.fixture(scope='module')
+def predictor():
+    return ResonancePredictor(build_fe_model())
+
+
+@pytest.fixture(scope='module')
+def line_600():
+    """Closed loop on the simulated plant at 600 kgf (K_PPF 1998.5 N/m, 5 Hz filter,
+    K_int 5000, 1 N eccentricity at 5 Hz, 2 um sensor noise): 10 s with the air knife
+    (0.5 N RMS, 1-30 Hz) and 6 s without.  Returns {air: w (n, 5) [m]}."""
+    sim = StripSimulation(PlantConfig(seed=3))
+    out = {}
+    for air, seconds in ((True, 10.0), (False, 6.0)):
+        sim.reset()
+        sim.set_tension(T600)
+        sim.update_settings(air_knife_enabled=air)
+        chans = [ChannelController(ChannelSettings(k_ppf=K600, k_int=5000.0))
+                 for _ in range(5)]
+        w = np.zeros((int(seconds * 1000), 5))
+        s = sim.current_sample()
+        for k in range(w.shape[0]):
+            w[k] = 0.015 - s.gaps_m
+            sim.set_command(range(1, 6), [c.step(x, 1e-3) for c, x in zip(chans, w[k])])
+            s = sim.step()
+        out[air] = w[500:]  # without the start transient
+    return out
+
+
+def feed(check_or_estimator, w, t0=0.0, block=100, k_ppf=K600):
+    for i in range(0, w.shape[0], block):
+        part = w[i:i + block]
+        end = t0 + (i + part.shape[0]) * 1e-3
+        if isinstance(check_or_estimator, TensionCheck):
+            check_or_estimator.add_gaps(part, end, k_ppf)
+        else:
+            check_or_estimator.add(part, end, k_ppf)
+    return t0 + w.shape[0] * 1e-3
+
+
+def test_estimator_finds_a_resonance_beside_a_stronger_spectral_line():
+    x = resonance_noise(8.0, 0.08, 6.0)
+    t = np.arange(x.size) * 1e-3
+    x = x + 30e-6 * np.sin(2 * np.pi * 5.0 * t)  # the roll eccentricity: 3 x the RMS
+    est = ResonanceEstimator(window_s=5.0)
+    feed(est, np.column_stack([x] * 5) + 2e-6 * np.random.default_rng(2).standard_normal(
+        (x.size, 5)))
+    e = est.estimate()
+    assert e is not None
+    assert e.frequency_hz == pytest.approx(8.0, rel=0.06)
+    assert e.lines_hz and abs(e.lines_hz[0] - 5.0) < 0.05
+    assert e.prominence > 20
+
+
+def test_estimator_blocks_nan_and_time():
+    x = np.column_stack([resonance_noise(10.0, 0.05, 6.0, seed=4)] * 5)
+    one, many = ResonanceEstimator(), ResonanceEstimator()
+    feed(one, x, block=x.shape[0])
+    feed(many, x, block=37)  # blocks need not divide the decimation
+    assert one.estimate().frequency_hz == pytest.approx(many.estimate().frequency_hz,
+                                                        abs=1e-9)
+    lossy = x.copy()
+    lossy[::7, 2] = np.nan  # a laser losing readings: left out of the mean
+    lossy[100:110, :] = np.nan  # every channel lost: held
+    est = ResonanceEstimator()
+    feed(est, lossy)
+    assert est.estimate().frequency_hz == pytest.approx(10.0, rel=0.05)
+    assert est.estimate(since_s=2.0) is None  # only 4 s after t = 2 s: not enough
+    est.add(x[:100], 1.0, K600)  # time went back: forget everything
+    assert est.estimate() is None
+    with pytest.raises(ValueError, match='band_hz'):
+        ResonanceEstimator(band_hz=(10.0, 60.0))
+
+
+def test_remove_lines_leaves_a_resonance_alone():
+    x = resonance_noise(8.0, 0.05, 5.0, fs=100.0)
+    cleaned, lines = remove_lines(x, 100.0, (4.0, 20.0))
+    assert lines == []
+    np.testing.assert_array_equal(cleaned, x)
+
+
+def test_prediction_is_the_closed_loop_and_rises_with_tension(predictor):
+    open_loop = predictor.fit_hz(T600, ControlSettings(0.0))
+    assert open_loop == pytest.approx(7.32, rel=0.02)  # Table 2, row 1: 7.3222 Hz
+    f600 = predictor.fit_hz(T600, CONTROLS)
+    assert f600 > open_loop + 0.5  # PPF with a 5 Hz filter stiffens the first mode
+    curve = predictor.curve([T400, T600, kgf_to_n(800), T1300, T1500], CONTROLS)
+    assert np.all(np.diff(curve) > 0)
+    assert curve[3] / curve[1] == pytest.approx((1300 / 600) ** 0.4, rel=0.05)
+    # the magnets' negative stiffness softens it
+    assert predictor.fit_hz(T600, CONTROLS, k_neg=563.0) < f600 - 0.05
+
+
+def test_prediction_matches_the_simulated_plant(predictor, line_600):
+    est = ResonanceEstimator()
+    feed(est, line_600[True])
+    e = est.estimate()
+    predicted = predictor.fit_hz(T600, CONTROLS)
+    assert e.frequency_hz == pytest.approx(predicted, rel=TensionCheckSettings().tolerance)
+    assert e.prominence >= TensionCheckSettings().min_prominence
+
+
+def test_check_agrees_with_a_true_reading_and_disagrees_with_a_false_one(predictor,
+                                                                         line_600):
+    check = TensionCheck(predictor, tension_range_n=(T400, T1500))
+    check.note_reading(T600, 0.0)
+    assert not check.due(1.0)
+    assert check.pending(T600, 1.0, T600).ceiling_n == T600
+    end = feed(check, line_600[True])
+    assert check.due(end)
+    v = check.evaluate(T600, CONTROLS, T600, end)
+    assert v.state == 'agree', v.message
+    assert v.ceiling_n is None
+    assert not check.due(end + 0.5)  # one verdict per period_s
+    # the reading jumps to 1300 kgf: the data before the jump no longer counts
+    check.note_reading(T1300, end)
+    assert not check.due(end + 1.0)
+    end2 = feed(check, line_600[True], t0=end)
+    v = check.evaluate(T1300, CONTROLS, T600, end2)
+    assert v.state == 'disagree', v.message
+    assert 'tension' in v.message and 'disagree' in v.message
+    assert v.ceiling_n == T600  # held at the tension in use: never a rise
+    assert v.tension_range_n[0] <= T600 <= v.tension_range_n[1]
+    assert v.tension_shown_n == pytest.approx(T600, rel=0.25)
+    assert not check.reportable(v)  # reported once it lasts report_after_s
+    v2 = check.evaluate(T1300, CONTROLS, T600, end2 + 2.0)
+    assert v2.state == 'disagree' and check.reportable(v2)
+    # in use 1300 kgf (the reading was trusted before): the gain falls to the strip's
+    v3 = check.evaluate(T1300, CONTROLS, T1300, end2 + 3.0)
+    assert v3.ceiling_n == pytest.approx(v3.tension_shown_n)
+    assert v3.ceiling_n < kgf_to_n(800)
+
+
+def test_check_waits_when_the_resonance_is_not_visible(predictor, line_600):
+    check = TensionCheck(predictor, tension_range_n=(T400, T1500))
+    check.note_reading(T1300, 0.0)
+    end = feed(check, line_600[False])  # eccentricity and sensor noise only
+    v = check.evaluate(T1300, CONTROLS, T600, end)
+    assert v.state == 'unseen', v.message
+    assert v.ceiling_n == T600
+    off = TensionCheck(predictor, TensionCheckSettings(enabled=False))
+    assert not off.due(10.0)
+    assert off.evaluate(T1300, CONTROLS, T600, 1.0).state == 'off'
+
+
+def test_settings_are_validated():
+    with pytest.raises(ValueError, match='tolerance'):
+        TensionCheckSettings(tolerance=0.0)
+    with pytest.raises(ValueError, match='segment_s'):
+        TensionCheckSettings(window_s=2.0, segment_s=3.0)
+    with pytest.raises(ValueError, match='k_ppf'):
+        ControlSettings(math.nan)
