@@ -15,6 +15,8 @@ from strip_model.tension_check import (
     ResonancePredictor,
     TensionCheck,
     TensionCheckSettings,
+    Verdict,
+    apply_verdict,
     remove_lines,
 )
 
@@ -183,3 +185,36 @@ def test_settings_are_validated():
         TensionCheckSettings(window_s=2.0, segment_s=3.0)
     with pytest.raises(ValueError, match='k_ppf'):
         ControlSettings(math.nan)
+
+
+def test_verdicts_drive_the_schedule(predictor, line_600):
+    """The pieces as the scheduler node runs them: samples one by one, a reading, the
+    verdict computed on a snapshot (a worker thread), applied to the GainSchedule."""
+    from strip_model.schedule import GainSchedule, ScheduleSettings, StabilityLimits
+    sched = GainSchedule(ScheduleSettings(tension_min_n=T400, tension_max_n=T1500),
+                         limits=StabilityLimits())
+    check = TensionCheck(predictor, tension_range_n=(T400, T1500))
+    assert check.note_reading(T600, 0.0)
+    sched.hold_rises('check pending')
+    sched.update_tension(T600, 0.0)
+    w = line_600[True]
+    for k in range(w.shape[0]):
+        check.add_sample(w[k], (k + 1) * 1e-3, sched.k_applied)
+    assert sched.update_time(2.0) == 'hold'  # the hold is over but the check pends
+    end = w.shape[0] * 1e-3
+    assert check.due(end)
+    verdict = check.finish(check.decide(check.snapshot(end), T600, CONTROLS,
+                                        sched.limit.tension_n, end))
+    assert verdict.state == 'agree', verdict.message
+    assert apply_verdict(sched, verdict)[0] == 'hold'
+    assert sched.update_time(end) == 'rise'  # 400 -> 600 kgf, now confirmed
+    assert not check.note_reading(T600 * 1.01, end)  # within change_fraction: no restart
+    # a disagreement while 600 kgf is in use holds it
+    sched.update_time(end + 0.1)
+    sched.apply_limit(sched.limits.limit(sched.params, T600))
+    bad = Verdict('disagree', end, T1300, 'reading and strip disagree', ceiling_n=T600)
+    assert apply_verdict(sched, bad) == ('hold', pytest.approx(math.nan, nan_ok=True))
+    sched.update_tension(T1300, end + 1.0)
+    assert sched.update_time(end + 3.0) == 'hold'
+    assert apply_verdict(sched, Verdict('disagree', end, T1300, '', ceiling_n=T400))[0] == \
+        'fall'

@@ -348,7 +348,9 @@ class ResonanceEstimator:
         newer = times[times > since_s]
         return float(newer.size / self.fs_hz)
 
-    def estimate(self, since_s: float = -math.inf) -> Estimate | None:
+    def window(self, since_s: float = -math.inf):
+        """(the newest ``window_s`` of decimated data after since_s, mean K_PPF over it)
+        as a copy (a worker thread may fit it), or None when there is less."""
         size = self._values.size
         n = min(self._count, size)
         if n == 0:
@@ -359,8 +361,13 @@ class ResonanceEstimator:
         need = int(round(self.window_s * self.fs_hz))
         if np.count_nonzero(keep) < need:
             return None
-        x = values[keep][-need:]
-        k_mean = float(gains[keep][-need:].mean())
+        return values[keep][-need:].copy(), float(gains[keep][-need:].mean())
+
+    def fit(self, data) -> Estimate | None:
+        """Estimate from :meth:`window`'s data (pure: safe in a worker thread)."""
+        if data is None:
+            return None
+        x, k_mean = data
         x = x - x.mean()
         x, lines = remove_lines(x, self.fs_hz, self.band_hz)
         freqs, power = welch_spectrum(x, self.fs_hz, int(round(self.segment_s * self.fs_hz)))
@@ -368,8 +375,12 @@ class ResonanceEstimator:
         if fit is None:
             return None
         return Estimate(frequency_hz=fit[0], damping=fit[1], prominence=fit[2],
-                        span_s=need / self.fs_hz, k_ppf_mean=k_mean, lines_hz=tuple(lines),
+                        span_s=x.size / self.fs_hz, k_ppf_mean=k_mean, lines_hz=tuple(lines),
                         residual=fit[3])
+
+    def estimate(self, since_s: float = -math.inf) -> Estimate | None:
+        """Fit the newest ``window_s`` of data after since_s (None: not enough)."""
+        return self.fit(self.window(since_s))
 
 
 # --- the cross-check ---------------------------------------------------------------------
@@ -479,6 +490,8 @@ class TensionCheck:
         self._last_eval_s = -math.inf
         self._disagree_since: float | None = None
         self._buffer = np.zeros((0, 0))
+        self._filled = 0
+        self._buffer_t = -math.inf
 
     # --- cheap, per message -------------------------------------------------------------
     def add_gaps(self, w_m, t_end_s: float, k_ppf: float) -> None:
@@ -487,14 +500,34 @@ class TensionCheck:
             self.since_s = -math.inf
         self.estimator.add(w_m, t_end_s, k_ppf)
 
-    def note_reading(self, tension_n: float, t_s: float) -> None:
+    def add_sample(self, w_m, t_s: float, k_ppf: float, block: int = 100) -> None:
+        """One sample of displacements w [m] per channel at t [s] (a 1 kHz callback): kept
+        in a block buffer, handed to the estimator every ``block`` samples (no per-sample
+        numpy work beyond one row copy)."""
+        w = np.asarray(w_m, dtype=float)
+        if self._buffer.shape != (block, w.size):
+            self._buffer = np.zeros((block, w.size))
+            self._filled = 0
+        if self._filled and t_s < self._buffer_t:
+            self._filled = 0  # time went back: the block is stale
+        self._buffer[self._filled] = w
+        self._buffer_t = float(t_s)
+        self._filled += 1
+        if self._filled == block:
+            self.add_gaps(self._buffer, t_s, k_ppf)
+            self._filled = 0
+
+    def note_reading(self, tension_n: float, t_s: float) -> bool:
         """A valid reading [N] at t [s]: a change beyond ``change_fraction`` restarts the
-        data (the strip's resonance before it belongs to another tension)."""
+        data (the strip's resonance before it belongs to another tension); returns True
+        then (the caller holds rises until the next verdict: :func:`apply_verdict`)."""
         ref = self.reference_n
         if not math.isfinite(ref) or abs(tension_n - ref) > self.settings.change_fraction * ref:
             self.reference_n = float(tension_n)
             self.since_s = float(t_s)
             self._last_eval_s = -math.inf  # a verdict as soon as the window is full
+            return True
+        return False
 
     def restart(self, t_s: float) -> None:
         """Data before t [s] no longer describes the loop (new coil, new filter)."""
@@ -517,18 +550,31 @@ class TensionCheck:
                        f'changed to {reported_n:.0f} N', ceiling_n=tension_in_use_n)
 
     # --- the verdict -------------------------------------------------------------------
+    def snapshot(self, t_s: float):
+        """Take the data for a verdict at t [s] (node thread, cheap); pass it to
+        :meth:`decide` (any thread) and the result to :meth:`finish` (node thread)."""
+        self._last_eval_s = float(t_s)
+        return self.estimator.window(self.since_s)
+
     def evaluate(self, reported_n: float, controls: ControlSettings, tension_in_use_n: float,
                  t_s: float, k_neg: float = 0.0) -> Verdict:
-        """Estimate, predict and decide (see the class docstring)."""
+        """snapshot, decide and finish in one call (see the class docstring)."""
+        data = self.snapshot(t_s)
+        return self.finish(self.decide(data, reported_n, controls, tension_in_use_n, t_s,
+                                       k_neg))
+
+    def decide(self, data, reported_n: float, controls: ControlSettings,
+               tension_in_use_n: float, t_s: float, k_neg: float = 0.0) -> Verdict:
+        """The verdict on a :meth:`snapshot` (estimate, prediction, decision; 20-300 ms).
+        Changes no state of the check (the predictor's cache only)."""
         import time as _time
         start = _time.perf_counter()
         s = self.settings
-        self._last_eval_s = float(t_s)
         if not s.enabled:
-            return self._keep(Verdict('off', t_s, reported_n, 'tension cross-check off'))
-        est = self.estimator.estimate(self.since_s)
+            return Verdict('off', t_s, reported_n, 'tension cross-check off')
+        est = self.estimator.fit(data)
         if est is None:
-            return self._keep(self.pending(reported_n, t_s, tension_in_use_n))
+            return self.pending(reported_n, t_s, tension_in_use_n)
         k = est.k_ppf_mean
         ctrl = ControlSettings(k, controls.filter_frequency_hz, controls.filter_damping,
                                controls.k_int)
@@ -536,49 +582,49 @@ class TensionCheck:
         margin_hz = 0.5
         if est.prominence < s.min_prominence or not \
                 s.band_hz[0] + margin_hz <= f_est <= s.band_hz[1] - margin_hz:
-            return self._keep(Verdict(
+            return Verdict(
                 'unseen', t_s, reported_n,
                 f"tension cross-check: the strip's first resonance is not visible in the "
                 f'gaps (peak {est.prominence:.1f} x the floor, {s.min_prominence:g} needed; '
                 'too little excitation); a rise of the gain waits', frequency_hz=f_est,
-                ceiling_n=tension_in_use_n, k_ppf=k,
-                compute_s=_time.perf_counter() - start))
+                ceiling_n=tension_in_use_n, k_ppf=k, compute_s=_time.perf_counter() - start)
         f_pred = self.predictor.fit_hz(reported_n, ctrl, k_neg)
         tol = s.tolerance * f_pred
         if abs(f_est - f_pred) <= tol:
-            self._disagree_since = None
-            return self._keep(Verdict(
+            return Verdict(
                 'agree', t_s, reported_n,
                 f'tension cross-check: reported {reported_n:.0f} N agrees with the strip '
                 f'(resonance {f_est:.2f} Hz, predicted {f_pred:.2f} +- {tol:.2f} Hz at '
                 f'K_PPF {k:.0f} N/m)', f_est, f_pred, tol, reported_n, ceiling_n=None,
-                k_ppf=k, compute_s=_time.perf_counter() - start))
+                k_ppf=k, compute_s=_time.perf_counter() - start)
         shown = self._invert(f_est, ctrl, k_neg)
         lo_t = self._invert(f_est - tol, ctrl, k_neg)
         hi_t = self._invert(f_est + tol, ctrl, k_neg)
         strip = tension_in_use_n if hi_t >= tension_in_use_n else shown
         ceiling = min(reported_n, strip)
-        if self._disagree_since is None:
-            self._disagree_since = float(t_s)
-        return self._keep(Verdict(
+        return Verdict(
             'disagree', t_s, reported_n,
             f'tension reading and strip disagree: the reported {reported_n:.0f} N '
             f'({reported_n / 9.80665:.0f} kgf) predicts a first resonance of {f_pred:.2f} '
             f'+- {tol:.2f} Hz at K_PPF {k:.0f} N/m, the gaps show {f_est:.2f} Hz, about '
             f'{shown:.0f} N ({shown / 9.80665:.0f} kgf); K_PPF held at the limit of '
             f'{ceiling:.0f} N', f_est, f_pred, tol, shown, (lo_t, hi_t), ceiling, k,
-            _time.perf_counter() - start))
+            _time.perf_counter() - start)
+
+    def finish(self, verdict: Verdict) -> Verdict:
+        """Record a verdict (node thread): the disagreement's duration, the last one."""
+        if verdict.state == 'disagree':
+            if self._disagree_since is None:
+                self._disagree_since = verdict.time_s
+        else:
+            self._disagree_since = None
+        self.last_verdict = verdict
+        return verdict
 
     def reportable(self, verdict: Verdict) -> bool:
         """True when a disagreement has lasted ``report_after_s`` (WARN on /diagnostics)."""
         return verdict.state == 'disagree' and self._disagree_since is not None and \
             verdict.time_s - self._disagree_since >= self.settings.report_after_s - 1e-9
-
-    def _keep(self, verdict: Verdict) -> Verdict:
-        if verdict.state != 'disagree':
-            self._disagree_since = None
-        self.last_verdict = verdict
-        return verdict
 
     def _invert(self, f_hz: float, ctrl: ControlSettings, k_neg: float) -> float:
         """Tension [N] in the configured range whose predicted resonance is f [Hz]:
@@ -592,3 +638,16 @@ class TensionCheck:
         if np.count_nonzero(ok) < 2:
             return lo
         return float(np.interp(f_hz, curve[ok], grid[ok]))
+
+
+def apply_verdict(schedule, verdict: Verdict) -> tuple[str, float]:
+    """Apply a verdict to a :class:`strip_model.schedule.GainSchedule`: agree (or off)
+    clears the ceiling, pending and unseen hold rises at the tension in use, a
+    disagreement bounds the schedule at ``verdict.ceiling_n``.  Returns the schedule's
+    action: ('fall', T) when the gain must fall to the limit of T, else ('hold', nan)."""
+    if verdict.state in ('agree', 'off'):
+        return schedule.set_ceiling(None)
+    if verdict.state == 'disagree' and verdict.ceiling_n is not None:
+        return schedule.set_ceiling(verdict.ceiling_n, verdict.message)
+    schedule.hold_rises(verdict.message)
+    return 'hold', math.nan
