@@ -82,14 +82,16 @@ class StripFEModel:
         """Displacement [m] of a free-DOF state at points (2 x n)."""
         return self.point_operator(points_xy) @ w_free
 
-    def factorize(self, tension_n: float) -> 'BandedCholesky':
+    def factorize(self, tension_n: float, bending_scale: float = 1.0) -> 'BandedCholesky':
         """Cholesky factorization of K(T), an object with ``.solve(rhs)``.
 
+        ``bending_scale`` multiplies K_bend (r^3 for a strip r times as thick: K_bend
+        grows with h^3, K_geo is per newton of tension and does not depend on h).
         The DOFs are renumbered once per model by reverse Cuthill-McKee; K_bend and
         K_geo are kept in LAPACK band storage, so a new tension costs one banded
         Cholesky (about 8 ms at 20 x 30 elements, 5x faster than sparse LU).
         """
-        return BandedCholesky(self._band, float(tension_n))
+        return BandedCholesky(self._band, float(tension_n), float(bending_scale))
 
     @functools.cached_property
     def _band(self) -> '_BandedPair':
@@ -124,12 +126,13 @@ class _BandedPair:
 class BandedCholesky:
     """K(T) = L L^T in band storage; ``solve`` applies K(T)^-1 to vectors or matrices."""
 
-    def __init__(self, pair: _BandedPair, tension_n: float):
+    def __init__(self, pair: _BandedPair, tension_n: float, bending_scale: float = 1.0):
         import scipy.linalg as sla
         self._perm = pair.perm
         self._inverse = np.argsort(pair.perm)
+        bending = pair.bending if bending_scale == 1.0 else bending_scale * pair.bending
         try:
-            self._factor = sla.cholesky_banded(pair.bending + tension_n * pair.geometric)
+            self._factor = sla.cholesky_banded(bending + tension_n * pair.geometric)
         except np.linalg.LinAlgError:
             raise ValueError(f'K(T) is not positive definite at T = {tension_n:g} N: '
                              'the strip buckles under this prestress') from None

@@ -69,6 +69,7 @@ class StabilityLimit:
     k_crit: float
     compute_s: float
     params: StripParameters
+    calibrated: bool = False  # g from a commissioning calibration (k_neg included)
 
 
 class StabilityLimits:
@@ -79,12 +80,26 @@ class StabilityLimits:
     returns at once the cached limit of the highest grid tension <= T (or None).
     """
 
-    def __init__(self, tension_resolution_n: float = 10.0, cache_size: int = 1024):
+    def __init__(self, tension_resolution_n: float = 10.0, cache_size: int = 1024,
+                 calibration=None):
         self.resolution_n = _number('tension_resolution_n', tension_resolution_n, 0.0, 1e4,
                                     open_low=True)
         self._cache: OrderedDict = OrderedDict()
         self._size = int(cache_size)
         self._lock = threading.Lock()
+        self.calibration = calibration
+
+    def set_calibration(self, calibration) -> None:
+        """Use a :class:`strip_model.calibration.ModelCalibration` (None: the nominal
+        model) from now on; the cached limits are dropped.
+
+        With a calibration, g(T) is the calibrated DC gain at the tension *reading* T
+        (true tension (T - offset) / scale, thickness scaled, each actuator's measured
+        negative stiffness included), so K_crit already is the true limit.
+        """
+        with self._lock:
+            self.calibration = calibration
+            self._cache.clear()
 
     def grid(self, tension_n: float) -> float:
         """The grid tension at or below T [N]."""
@@ -98,12 +113,18 @@ class StabilityLimits:
             if hit is not None:
                 self._cache.move_to_end(key)
                 return hit
+            calibration = self.calibration
         start = time.perf_counter()
-        model = build_fe_model(params)
-        g = dc_gain(model, t_grid)
+        if calibration is None:
+            g = dc_gain(build_fe_model(params), t_grid)
+        else:
+            g = calibration.dc_gain(params, t_grid)
         result = StabilityLimit(tension_n=t_grid, g=g, k_crit=k_crit_equal(g),
-                                compute_s=time.perf_counter() - start, params=params)
+                                compute_s=time.perf_counter() - start, params=params,
+                                calibrated=calibration is not None)
         with self._lock:
+            if calibration is not self.calibration:
+                return result  # the calibration changed meanwhile: do not cache
             self._cache[key] = result
             while len(self._cache) > self._size:
                 self._cache.popitem(last=False)
@@ -207,9 +228,18 @@ class GainSchedule:
         self.event = 'initial: safe gain of the lowest configured tension'
 
     # --- limits -------------------------------------------------------------------------
+    @property
+    def k_neg(self) -> float:
+        """k_neg subtracted from K_crit [N/m]: 0 with a calibrated limit (it includes the
+        measured negative stiffness per actuator), else the settings' value."""
+        lim = getattr(self, 'limit', None)
+        if lim is not None and lim.calibrated:
+            return 0.0
+        return self.settings.magnet_negative_stiffness_n_per_m
+
     def _set_limit(self, lim: StabilityLimit) -> None:
         self.limit = lim
-        self.k_crit_true = lim.k_crit - self.settings.magnet_negative_stiffness_n_per_m
+        self.k_crit_true = lim.k_crit - self.k_neg
         self.k_target = self.settings.margin * max(self.k_crit_true, 0.0)
 
     def _cap(self, k: float) -> float:
@@ -217,8 +247,8 @@ class GainSchedule:
 
     def apply_limit(self, lim: StabilityLimit, event: str = '') -> float:
         """Use a computed limit: a lower target applies at once, a higher one ramps."""
-        if lim.params != self.params:
-            return self.k_applied  # computed for a coil no longer in the line
+        if lim.params != self.params or lim.calibrated != (self.limits.calibration is not None):
+            return self.k_applied  # computed for a coil (or calibration) no longer in use
         if lim.tension_n > self._safe_tension_n + 1e-9:
             return self.k_applied  # a rise overtaken by a later fall
         self._set_limit(lim)
@@ -388,6 +418,14 @@ class GainSchedule:
         return self.apply_limit(lim, f'coil {params.width_m:g} m x '
                                      f'{params.thickness_m * 1e3:g} mm')
 
+    def set_calibration(self, calibration, lim: StabilityLimit | None = None) -> float:
+        """Use a commissioning calibration (None: the nominal model) and reschedule at the
+        tension in use: a lower limit applies at once, a higher one ramps."""
+        self.limits.set_calibration(calibration)
+        lim = lim or self.limits.limit(self.params, self.limit.tension_n)
+        return self.apply_limit(lim, 'model calibration loaded' if calibration is not None
+                                else 'model calibration removed: nominal model')
+
     def advance(self, dt: float) -> float:
         """Ramp a rising gain by at most rise_rate * dt [s]; returns K applied [N/m]."""
         dt = _number('dt [s]', dt, 0.0, 1e6)
@@ -414,7 +452,7 @@ class GainSchedule:
         lim = self.limit
         return Decision(tension_n=self.tension_n, tension_used_n=lim.tension_n, g=lim.g,
                         k_crit=lim.k_crit, k_crit_true=self.k_crit_true,
-                        k_neg=self.settings.magnet_negative_stiffness_n_per_m,
+                        k_neg=self.k_neg,
                         margin=self.settings.margin, k_target=self.k_target,
                         k_applied=self.k_applied, cap=self.cap, compute_s=lim.compute_s,
                         width_m=self.params.width_m, thickness_m=self.params.thickness_m,

@@ -14,7 +14,17 @@ in ``substeps`` exact zero-order-hold steps.  Per sample:
   laser's range 0..2 g0 (the gap to the +z magnet); a fault drill makes one channel
   read NaN (a lost laser reading);
 * a strip that comes within ``contact_gap_m`` of a magnet latches a contact fault: the
-  strip sticks to the magnet (state frozen) until :meth:`reset`.
+  strip sticks to the magnet (state frozen) until :meth:`reset`;
+* a test force (``test_force_n``, commissioning, docs/commissioning.md) is added to the
+  command of each actuator: a change of it moves from the present value to the new one
+  along a raised cosine of ``test_force_ramp_s``, so it hardly rings the strip's modes.
+
+The plant's own truth may differ from what the rest of the line believes
+(``mismatch_*`` fields of :class:`PlantConfig`): an extra negative stiffness per
+actuator (a force ``k z`` towards the magnet the strip nears) and a thickness scale
+(the strip simulated is ``thickness_scale`` times ``strip.thickness_m``).  Commissioning
+(``strip-bag identify``) measures them; :meth:`StripSimulation.k_crit` gives the limit
+they make.
 
 The tension changes the dynamics continuously: the discrete matrices are exact on a
 geometric grid of tensions (spacing ``tension_grid_rtol``) and interpolated linearly
@@ -69,6 +79,8 @@ class PlantConfig:
     crossbow_shape: str = 'parabolic'
     crossbow_reference_tension_n: float = kgf_to_n(600.0)
     seed: int = 0
+    mismatch_negative_stiffness_n_per_m: tuple = (0.0, 0.0, 0.0, 0.0, 0.0)
+    mismatch_thickness_scale: float = 1.0
 
     def __post_init__(self):
         def positive(name):
@@ -92,6 +104,25 @@ class PlantConfig:
             raise ValueError(f'crossbow_shape must be one of {dist.CROSSBOW_SHAPES}, '
                              f'got {self.crossbow_shape!r}')
         validate_tension(self.crossbow_reference_tension_n)
+        k_mis = tuple(self.mismatch_negative_stiffness_n_per_m)
+        if len(k_mis) != self.strip.n_actuators or not all(
+                _finite(k) and abs(k) <= 5000.0 for k in k_mis):
+            raise ValueError(f'mismatch_negative_stiffness_n_per_m must be '
+                             f'{self.strip.n_actuators} finite values within +-5000 N/m, '
+                             f'got {k_mis!r}')
+        object.__setattr__(self, 'mismatch_negative_stiffness_n_per_m',
+                           tuple(float(k) for k in k_mis))
+        r = self.mismatch_thickness_scale
+        if isinstance(r, bool) or not _finite(r) or not 0.5 <= r <= 2.0:
+            raise ValueError(f'mismatch_thickness_scale must be in [0.5, 2], got {r!r}')
+
+    @property
+    def true_strip(self) -> StripParameters:
+        """The strip simulated: ``strip`` with its thickness times the mismatch scale."""
+        if self.mismatch_thickness_scale == 1.0:
+            return self.strip
+        return self.strip.with_(thickness_m=self.strip.thickness_m
+                                * self.mismatch_thickness_scale)
 
     @property
     def internal_step_s(self) -> float:
@@ -118,6 +149,8 @@ class RuntimeSettings:
     tension_reading_scale: float = 1.0
     tension_reading_offset_n: float = 0.0
     tension_reading_override_n: float = 0.0
+    test_force_n: tuple = (0.0, 0.0, 0.0, 0.0, 0.0)
+    test_force_ramp_s: float = 0.3
 
     RANGES = {
         'eccentricity_amplitude_n': (0.0, 200.0),
@@ -130,7 +163,10 @@ class RuntimeSettings:
         'tension_reading_scale': (0.1, 10.0),
         'tension_reading_offset_n': (-1e5, 1e5),
         'tension_reading_override_n': (0.0, 2e5),
+        'test_force_ramp_s': (0.0, 10.0),
     }
+    TEST_FORCE_LIMIT_N = 20.0
+    """Largest test force per actuator [N]: commissioning excites, it never holds the strip."""
 
     def validated(self, **changes) -> 'RuntimeSettings':
         """A copy with ``changes`` applied; ValueError naming the first bad value."""
@@ -160,6 +196,14 @@ class RuntimeSettings:
                 if len(value) != 5 or not all(_finite(v) and abs(v) <= 0.01 for v in value):
                     raise ValueError('sensor_offset_m must be 5 finite values within '
                                      f'+-0.01 m, got {value!r}')
+                value = tuple(float(v) for v in value)
+            elif name == 'test_force_n':
+                value = tuple(value)
+                lim = self.TEST_FORCE_LIMIT_N
+                if len(value) != 5 or not all(_finite(v) and not isinstance(v, bool)
+                                              and abs(v) <= lim for v in value):
+                    raise ValueError(f'test_force_n must be 5 finite forces within +-{lim:g} '
+                                     f'N, got {value!r}')
                 value = tuple(float(v) for v in value)
             changes[name] = value
         return dataclasses.replace(self, **changes)
@@ -221,7 +265,7 @@ class StripSimulation:
         entry points and tension range (another StripSimulation's ``reduced``)."""
         self.config = c = config
         self.settings = settings or RuntimeSettings()
-        self.model = build_fe_model(c.strip)
+        self.model = build_fe_model(c.true_strip)
         loads = {
             'eccentricity': dist.point_load_vector(self.model, c.eccentricity_x_m,
                                                    c.eccentricity_y_m),
@@ -261,6 +305,10 @@ class StripSimulation:
         self.contact = None  # (time_s, channel 1-based, side '+z'/'-z') once latched
         self.last_force_n = np.zeros(self.n_act)
         self.monitor = VibrationMonitor(self.n_act, max(1, int(round(1.0 / c.sample_period_s))))
+        self._k_mismatch = np.asarray(c.mismatch_negative_stiffness_n_per_m)
+        # test force: moves from _test_from to settings.test_force_n from _test_start_s
+        self._test_from = np.zeros(self.n_act)
+        self._test_start_s = -math.inf
 
     # -- time and tension -------------------------------------------------------
     @property
@@ -295,9 +343,23 @@ class StripSimulation:
 
     def update_settings(self, **changes) -> None:
         """Change runtime settings (validated; nothing changes if one is bad)."""
+        before = self.test_force(self.time_s)
         self.settings = self.settings.validated(**changes)
+        if 'test_force_n' in changes or 'test_force_ramp_s' in changes:
+            self._test_from = before
+            self._test_start_s = self.time_s
         if 'air_knife_band_hz' in changes:
             self._air_knife = None
+
+    def test_force(self, t_s: float) -> np.ndarray:
+        """Test force per actuator [N] at time t [s]: a raised-cosine move to the setting."""
+        target = np.asarray(self.settings.test_force_n[:self.n_act], dtype=float)
+        ramp = self.settings.test_force_ramp_s
+        elapsed = t_s - self._test_start_s
+        if ramp <= 0 or elapsed >= ramp:
+            return target
+        w = 0.5 - 0.5 * math.cos(math.pi * max(elapsed, 0.0) / ramp)
+        return self._test_from + w * (target - self._test_from)
 
     # -- commands ---------------------------------------------------------------
     def set_command(self, channels, forces_n, now_s: float | None = None) -> int:
@@ -346,12 +408,14 @@ class StripSimulation:
         force_sum = np.zeros(self.n_act)
         limit = c.nominal_gap_m - c.contact_gap_m
         z = self.plant.output()
+        testing = self._test_start_s > -math.inf or any(s.test_force_n)
         for i in range(c.substeps):
             if self.contact is not None:
                 break
-            force = self.actuator.force(command, z)
-            force_sum += force
             ts = t0 + (i + 0.5) * h
+            total = command + self.test_force(ts) if testing else command
+            force = self.actuator.force(total, z) + self._k_mismatch * z
+            force_sum += force
             u[:self.n_act] = force
             u[self.n_act] = (dist.sinusoid(ts, s.eccentricity_amplitude_n,
                                            s.eccentricity_frequency_hz,
@@ -401,12 +465,32 @@ class StripSimulation:
     # -- analysis ---------------------------------------------------------------
     @property
     def negative_stiffness_n_per_m(self) -> float:
+        """The actuator model's k_neg at zero force [N/m] (without the mismatch)."""
         return self.actuator.negative_stiffness_n_per_m
 
+    @property
+    def negative_stiffness_per_actuator(self) -> np.ndarray:
+        """Total negative stiffness per actuator [N/m]: actuator model plus mismatch."""
+        return self.negative_stiffness_n_per_m + self._k_mismatch
+
+    def true_dc_gain(self, tension_n: float | None = None) -> np.ndarray:
+        """DC gain [m/N] from the force commands to the displacements at tension T [N]:
+        the simulated strip with every actuator's negative stiffness (g (I - k g)^-1)."""
+        from .stability import with_negative_stiffness
+        t = self.tension_n if tension_n is None else tension_n
+        g = self.reduced.dc_gain(t)[:, :self.n_act]
+        return with_negative_stiffness(0.5 * (g + g.T), self.negative_stiffness_per_actuator)
+
     def k_crit(self, tension_n: float | None = None) -> tuple[float, float]:
-        """(K_crit of the ideal model, true K_crit = K_crit - k_neg) [N/m] at tension T."""
+        """(K_crit of the ideal model, true K_crit) [N/m] at tension T [N].
+
+        The true limit is 1/lambda_max of :meth:`true_dc_gain`; with the same k_neg at
+        every actuator it is exactly K_crit - k_neg.
+        """
         from .stability import k_crit_equal
         t = self.tension_n if tension_n is None else tension_n
         g = self.reduced.dc_gain(t)[:, :self.n_act]
         k_ideal = k_crit_equal(0.5 * (g + g.T))
-        return k_ideal, k_ideal - self.negative_stiffness_n_per_m
+        if not np.any(self._k_mismatch):
+            return k_ideal, k_ideal - self.negative_stiffness_n_per_m
+        return k_ideal, k_crit_equal(self.true_dc_gain(t))

@@ -34,6 +34,20 @@ def dc_gain(model: StripFEModel, tension_n: float, extra_stiffness_n_per_m: floa
     return g
 
 
+def with_negative_stiffness(g: np.ndarray, k_neg_n_per_m) -> np.ndarray:
+    """DC gain [m/N] with a negative stiffness k_j [N/m] at each actuator: (g^-1 - k)^-1.
+
+    Computed as (I - g diag(k))^-1 g (Woodbury, no inverse of g); a scalar k applies to
+    every actuator.  Symmetric for a symmetric g.
+    """
+    g = np.asarray(g, dtype=float)
+    k = np.broadcast_to(np.asarray(k_neg_n_per_m, dtype=float), (g.shape[0],))
+    if not np.all(np.isfinite(k)):
+        raise ValueError(f'negative stiffness must be finite, got {k.tolist()}')
+    out = np.linalg.solve(np.eye(g.shape[0]) - g * k[None, :], g)
+    return 0.5 * (out + out.T)
+
+
 def k_crit_equal(g: np.ndarray) -> float:
     """Equal-gain stability limit K_crit = 1/lambda_max(g) [N/m] (eqs. 49-50).
 
