@@ -7,7 +7,11 @@ sampled strip at that tension (modal ZOH, frequency grid) and the optimisation. 
 sampled closed-loop stability check (eigenvalues of ~500 states) is timed apart.  One
 BLAS thread (as test.sh).  Prints JSON; never fails on speed.
 
-    OPENBLAS_NUM_THREADS=1 .venv/bin/python bench/bench_tuning.py [--calls 20]
+    OPENBLAS_NUM_THREADS=1 .venv/bin/python bench/bench_tuning.py [--calls 20] [--tone-sweep]
+
+``--tone-sweep`` adds the sampled closed-loop spectral radius with the roll-tone rejectors
+(path tables of each tuning) at 400-1500 kgf, both tunings, half and full gain, tones
+2-7.5 Hz (about 2 minutes): the largest radius must stay below 1.
 """
 
 import argparse
@@ -20,7 +24,9 @@ import time
 from strip_model.fem import build_fe_model
 from strip_model.params import kgf_to_n
 from strip_model.stability import dc_gain, k_crit_equal
-from strip_model.tuning import BandSettings, BroadbandTuner
+from strip_model.control import ToneSettings
+from strip_model.tuning import (BandSettings, BroadbandTuner, tone_path_settings,
+                                tone_stability)
 
 
 def main() -> None:
@@ -28,6 +34,8 @@ def main() -> None:
     parser.add_argument('--calls', type=int, default=20, help='timed tunings (default 20)')
     parser.add_argument('--k-int', type=float, default=5000.0,
                         help="flatness integral gain beside the PPF (default the line's)")
+    parser.add_argument('--tone-sweep', action='store_true',
+                        help='also check the sampled loop with tone rejection, 400-1500 kgf')
     args = parser.parse_args()
     started = time.perf_counter()
     tuner = BroadbandTuner(band=BandSettings(k_int=args.k_int))
@@ -58,12 +66,23 @@ def main() -> None:
             'predicted_broadband_db': best.predicted_broadband_db,
             'paper_broadband_db': paper.predicted_broadband_db,
             'sampled_spectral_radius': best.sampled_spectral_radius}
+    sweep = None
+    if args.tone_sweep:
+        cases = []
+        for kgf in (400.0, 600.0, 800.0, 1000.0, 1300.0, 1500.0):
+            t = kgf_to_n(kgf)
+            cases += tone_stability(tuner, t, k_crit_equal(dc_gain(fe, t)), 0.8,
+                                    tone_path_settings, tone_hz=(2.0, 3.0, 5.0, 6.0, 7.5))
+        worst = max(cases, key=lambda c: c['spectral_radius'])
+        sweep = {'cases': len(cases), 'max_spectral_radius': worst['spectral_radius'],
+                 'worst_case': worst, 'rate_per_s': ToneSettings().rate_per_s}
     print(json.dumps({
         'tune_warm_ms_median': 1e3 * statistics.median(times),
         'tune_warm_ms_min': 1e3 * min(times), 'tune_warm_ms_max': 1e3 * max(times),
         'evaluations_median': statistics.median(evaluations),
         'sampled_stability_check_ms_median': 1e3 * statistics.median(checks),
         'tuner_build_s': build_s, 'k_int': args.k_int, 'figures': figures,
+        'tone_sweep': sweep,
         'calls': args.calls, 'load_average_1min': os.getloadavg()[0],
         'cpus': os.cpu_count(), 'python': platform.python_version(),
     }, indent=1))

@@ -207,13 +207,18 @@ class ChannelController:
     at most ``restart_interval_s``; the integrator keeps the force that holds the strip
     flat (zeroing it would let the crossbow spring back in full after a 10 ms hiccup).
     Zeroing everything is :meth:`reset`, for the node's input timeout and time jumps.
+
+    ``tone``: settings of a roll-tone rejector (:class:`ToneRejector`) whose force is
+    added to the PPF force; its frequency follows :meth:`set_tone_frequency`.
     """
 
-    def __init__(self, settings: ChannelSettings | None = None):
+    def __init__(self, settings: ChannelSettings | None = None,
+                 tone: 'ToneSettings | None' = None):
         self.settings = settings if settings is not None else ChannelSettings()
         self._coeffs: dict = {}  # interval [ns] -> coefficients
         self._by_dt: dict = {}  # interval [s] as given -> coefficients (fast path)
         self.restarts = 0
+        self.tone = ToneRejector(tone) if tone is not None else None
         self.reset()
 
     def reset(self) -> None:
@@ -223,6 +228,8 @@ class ChannelController:
         self.force_n = 0.0
         self.saturated = False
         self._last_error = 0.0
+        if getattr(self, 'tone', None) is not None:
+            self.tone.reset()
 
     def restart_filter(self) -> None:
         """Zero the PPF filter's past inputs and outputs and the k_ppf transfer offset (a
@@ -230,6 +237,14 @@ class ChannelController:
         self._y1 = self._y2 = 0.0  # past inputs w [m]
         self._p1 = self._p2 = 0.0  # past filter outputs [m]
         self.offset_n = 0.0
+        if getattr(self, 'tone', None) is not None:
+            self.tone.restart_washout()
+
+    def set_tone_frequency(self, frequency_hz) -> float:
+        """Tone frequency [Hz] for the rejector (0 / None: unknown); ValueError if bad."""
+        if self.tone is None:
+            raise ValueError('this channel has no tone rejector')
+        return self.tone.set_frequency(frequency_hz)
 
     @property
     def filter_output_m(self) -> float:
@@ -314,6 +329,8 @@ class ChannelController:
         else:
             delta = -s.k_int * dt_int * error
         self._last_error = error
+        if self.tone is not None:  # roll-tone rejection: its amplitude holds in saturation
+            u_ppf += self.tone.step(w, dt, hold=self.saturated)
         limit = s.force_limit_n
         trial = u_ppf + self.integrator_n + delta
         if not (abs(trial) > limit and delta * trial > 0):
@@ -326,3 +343,165 @@ class ChannelController:
             force = 0.0
         self.force_n = force
         return force
+
+
+# --- Roll-tone rejection ----------------------------------------------------------------
+
+def roll_tone_frequency_hz(line_speed_m_s: float, roll_diameter_m: float) -> float:
+    """Eccentricity frequency of a roll turning with the strip: f = v / (pi D) [Hz]."""
+    v = _finite_in('line speed [m/s]', line_speed_m_s, 0.0, 20.0)
+    d = _finite_in('roll diameter [m]', roll_diameter_m, 0.0, 5.0, open_low=True)
+    return v / (math.pi * d)
+
+
+@dataclass(frozen=True)
+class ToneSettings:
+    """Settings of a channel's roll-tone rejector (SI units).
+
+    Method: adaptive feedforward cancellation with the phase reference from the line
+    speed (Bodson, Sacks and Khosla 1994).  The reference phase psi = integral 2 pi f dt
+    follows the tone frequency f = v / (pi D); the channel's own displacement, DC-blocked
+    by a first-order washout (``washout_hz``), is demodulated, x e^{-j psi}, and drives
+    the complex amplitude Theta of the tone force u = Re(Theta e^{j psi}) by a gradient
+    step that uses the secondary path G(f) (force of this channel to its washed-out
+    displacement, the PPF loops closed): Theta -= (2 rate dt / |G|) e^{-j arg G} x e^{-j psi}.
+    The tone amplitude error then decays at ``rate_per_s`` [1/s] whatever |G|, and
+    converges while the true path's phase is within 90 deg of the table's.
+
+    ``path_freqs_hz``, ``path_gain_m_per_n``, ``path_phase_rad``: G on a frequency grid
+    (from the reduced model, :func:`strip_model.tuning.tone_secondary_path`; linear
+    interpolation, unwrapped phase); empty: the constant ``default_gain_m_per_n`` /
+    ``default_phase_rad`` (the path below the first mode at 600-1500 kgf).
+    ``force_limit_n`` bounds |Theta| [N].  ``enabled`` False: no tone force.
+    """
+
+    enabled: bool = True
+    rate_per_s: float = 0.5
+    washout_hz: float = 0.5
+    force_limit_n: float = 60.0
+    default_gain_m_per_n: float = 2.5e-4
+    default_phase_rad: float = -0.7
+    path_freqs_hz: tuple = ()
+    path_gain_m_per_n: tuple = ()
+    path_phase_rad: tuple = ()
+
+    def __post_init__(self) -> None:
+        for name in ('path_freqs_hz', 'path_gain_m_per_n', 'path_phase_rad'):
+            object.__setattr__(self, name, tuple(float(v) for v in getattr(self, name)))
+        self.validate()
+
+    def with_(self, **changes) -> 'ToneSettings':
+        return dataclasses.replace(self, **changes)
+
+    def validate(self) -> None:
+        if not isinstance(self.enabled, bool):
+            raise ValueError(f'tone enabled must be true or false, got {self.enabled!r}')
+        _finite_in('tone rate_per_s [1/s]', self.rate_per_s, 0.0, 100.0, open_low=True)
+        _finite_in('tone washout_hz [Hz]', self.washout_hz, 0.0, 10.0, open_low=True)
+        _finite_in('tone force_limit_n [N]', self.force_limit_n, 0.0, 1e4)
+        _finite_in('tone default_gain_m_per_n [m/N]', self.default_gain_m_per_n, 0.0, 1.0,
+                   open_low=True)
+        _finite_in('tone default_phase_rad', self.default_phase_rad, -math.pi, math.pi)
+        f, g, p = self.path_freqs_hz, self.path_gain_m_per_n, self.path_phase_rad
+        if not len(f) == len(g) == len(p):
+            raise ValueError('tone path tables must have equal lengths, got '
+                             f'{len(f)}, {len(g)}, {len(p)}')
+        if f and (len(f) < 2 or not all(np.isfinite(f)) or np.any(np.diff(f) <= 0)
+                  or f[0] <= 0):
+            raise ValueError('tone path_freqs_hz must be at least two increasing positive '
+                             'frequencies')
+        if g and not all(np.isfinite(v) and v > 0 for v in g):
+            raise ValueError('tone path_gain_m_per_n must be positive and finite')
+        if p and not all(np.isfinite(p)):
+            raise ValueError('tone path_phase_rad must be finite')
+
+    def path(self, frequency_hz: float) -> complex:
+        """Secondary path G(f) [m/N] from the table (or the default)."""
+        if not self.path_freqs_hz:
+            return self.default_gain_m_per_n * complex(math.cos(self.default_phase_rad),
+                                                       math.sin(self.default_phase_rad))
+        f = float(frequency_hz)
+        gain = float(np.exp(np.interp(f, self.path_freqs_hz, np.log(self.path_gain_m_per_n))))
+        phase = float(np.interp(f, self.path_freqs_hz, np.unwrap(self.path_phase_rad)))
+        return gain * complex(math.cos(phase), math.sin(phase))
+
+
+class ToneRejector:
+    """One channel's roll-tone rejector (see :class:`ToneSettings` for the method).
+
+    ``step(w, dt)`` -> tone force [N] for displacement w [m] after an interval dt [s];
+    ``set_frequency(f)`` follows the line speed (the reference phase stays continuous;
+    f = 0 or None: no tone known, the force decays at the adaptation rate).  The
+    washout gives the rejector no gain at DC, so the DC stability condition of the PPF
+    loop (eqs. 49-50) is not moved.  ``hold`` (saturated output) freezes the adaptation.
+    """
+
+    MAX_FREQUENCY_HZ = 100.0
+
+    def __init__(self, settings: ToneSettings | None = None):
+        self.settings = settings if settings is not None else ToneSettings()
+        self.frequency_hz = 0.0
+        self._gain = None
+        self.reset()
+
+    def reset(self) -> None:
+        """Zero the tone amplitude, the washout and the reference phase."""
+        self.theta = 0j
+        self.phase_rad = 0.0
+        self._x = 0.0
+        self._w_last = None
+        self.force_n = 0.0
+
+    def restart_washout(self) -> None:
+        """Forget the washout's last input (after a gap in the samples); Theta is kept."""
+        self._w_last = None
+        self._x = 0.0
+
+    def configure(self, settings: ToneSettings) -> None:
+        settings.validate()
+        self.settings = settings
+        self._update_path()
+
+    def set_frequency(self, frequency_hz) -> float:
+        """Follow the tone frequency [Hz] (0 or None: unknown).  ValueError if invalid."""
+        f = 0.0 if frequency_hz is None else _finite_in(
+            'tone frequency [Hz]', frequency_hz, 0.0, self.MAX_FREQUENCY_HZ)
+        self.frequency_hz = f
+        self._update_path()
+        return f
+
+    def _update_path(self) -> None:
+        if self.frequency_hz > 0:
+            g = self.settings.path(self.frequency_hz)
+            self._gain = (1.0 / abs(g)) * (g.conjugate() / abs(g))  # e^{-j arg G} / |G|
+        else:
+            self._gain = None
+
+    def step(self, w_m: float, dt: float, hold: bool = False) -> float:
+        s = self.settings
+        if self._w_last is None:
+            self._w_last = w_m
+        a = 1.0 / (1.0 + 2 * math.pi * s.washout_hz * dt)  # backward-Euler washout
+        self._x = a * (self._x + w_m - self._w_last)
+        self._w_last = w_m
+        if not s.enabled:
+            self.theta = 0j
+            self.force_n = 0.0
+            return 0.0
+        rate = s.rate_per_s
+        if self._gain is None:  # no tone frequency: let the force fade out
+            self.theta *= math.exp(-rate * dt)
+        else:
+            self.phase_rad = (self.phase_rad + 2 * math.pi * self.frequency_hz * dt) \
+                % (2 * math.pi)
+            rot = complex(math.cos(self.phase_rad), math.sin(self.phase_rad))
+            if not hold:
+                self.theta -= 2 * rate * dt * self._gain * self._x * rot.conjugate()
+            size = abs(self.theta)
+            if size > s.force_limit_n:
+                self.theta *= s.force_limit_n / size
+            self.force_n = (self.theta * rot).real
+            return self.force_n
+        self.force_n = (self.theta * complex(math.cos(self.phase_rad),
+                                             math.sin(self.phase_rad))).real
+        return self.force_n

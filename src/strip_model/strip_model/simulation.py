@@ -78,6 +78,7 @@ class PlantConfig:
     air_knife_band_m: tuple = (0.05, 0.15)
     crossbow_shape: str = 'parabolic'
     crossbow_reference_tension_n: float = kgf_to_n(600.0)
+    roll_diameter_m: float = 0.4 / math.pi
     seed: int = 0
     mismatch_negative_stiffness_n_per_m: tuple = (0.0, 0.0, 0.0, 0.0, 0.0)
     mismatch_thickness_scale: float = 1.0
@@ -88,7 +89,7 @@ class PlantConfig:
             if not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
                 raise ValueError(f'{name} must be a positive finite number, got {v!r}')
         for name in ('sample_period_s', 'tension_min_n', 'tension_max_n', 'tension_grid_rtol',
-                     'nominal_gap_m', 'contact_gap_m', 'force_limit_n'):
+                     'nominal_gap_m', 'contact_gap_m', 'force_limit_n', 'roll_diameter_m'):
             positive(name)
         if not isinstance(self.substeps, int) or not 1 <= self.substeps <= 100:
             raise ValueError(f'substeps must be an integer 1..100, got {self.substeps!r}')
@@ -298,6 +299,8 @@ class StripSimulation:
         self._air_knife = None
         self._air_knife_band = None
         self.step_index = 0
+        self._eccentricity_phase_rad = 0.0  # roll phase at the present sample [rad]
+        self.line_speed_m_s = None  # [m/s], once set_line_speed was called
         self.command_n = np.zeros(self.n_act)
         self.command_time_s = np.full(self.n_act, -math.inf)
         self.rejected_commands = 0
@@ -340,6 +343,17 @@ class StripSimulation:
     def _clamped(self, tension_n: float) -> float:
         c = self.config
         return min(max(validate_tension(tension_n), c.tension_min_n), c.tension_max_n)
+
+    def set_line_speed(self, line_speed_m_s: float) -> float:
+        """Follow the line speed v [m/s]: the roll eccentricity turns at f = v / (pi D)
+        (``roll_diameter_m``), its phase continuous.  Returns f [Hz]; ValueError (nothing
+        changes) for a speed that is not finite or outside 0..20 m/s, or a frequency
+        outside the eccentricity's range."""
+        from .control import roll_tone_frequency_hz
+        f = roll_tone_frequency_hz(line_speed_m_s, self.config.roll_diameter_m)
+        self.update_settings(eccentricity_frequency_hz=max(f, 0.01))
+        self.line_speed_m_s = float(line_speed_m_s)
+        return f
 
     def update_settings(self, **changes) -> None:
         """Change runtime settings (validated; nothing changes if one is bad)."""
@@ -417,10 +431,9 @@ class StripSimulation:
             force = self.actuator.force(total, z) + self._k_mismatch * z
             force_sum += force
             u[:self.n_act] = force
-            u[self.n_act] = (dist.sinusoid(ts, s.eccentricity_amplitude_n,
-                                           s.eccentricity_frequency_hz,
-                                           s.eccentricity_phase_rad)
-                             if s.eccentricity_enabled else 0.0)
+            u[self.n_act] = (s.eccentricity_amplitude_n * math.sin(
+                self._eccentricity_phase_rad + 2 * math.pi * s.eccentricity_frequency_hz
+                * (ts - t0) + s.eccentricity_phase_rad) if s.eccentricity_enabled else 0.0)
             u[self.n_act + 1] = (s.air_knife_rms_n * self._air_knife_source().next()
                                  if s.air_knife_enabled else 0.0)
             u[self.n_act + 2] = crossbow
@@ -430,6 +443,10 @@ class StripSimulation:
                 self.contact = (t0 + (i + 1) * h, ch + 1, '+z' if z[ch] > 0 else '-z')
                 self.plant.freeze()
         self.step_index += 1
+        # the roll turns on: its phase stays continuous when the line speed changes
+        self._eccentricity_phase_rad = (self._eccentricity_phase_rad + 2 * math.pi
+                                        * s.eccentricity_frequency_hz * c.sample_period_s) \
+            % (2 * math.pi)
         self.last_force_n = (force_sum / c.substeps if self.contact is None
                              else np.zeros(self.n_act))
         if self.contact is not None:

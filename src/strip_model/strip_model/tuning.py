@@ -188,8 +188,19 @@ class SampledStrip:
         return 10.0 * math.log10(self.band_power(c) / self.open_loop)
 
     # --- the sampled closed loop in state space ----------------------------------------
-    def closed_loop_matrix(self, filter_hz: float, damping: float, k_ppf) -> np.ndarray:
-        """A of the sampled closed loop: modal ZOH strip, 5 PPF filters, 5 integrators."""
+    def local_path(self, filter_hz: float, damping: float, k_ppf) -> np.ndarray:
+        """[(I - P C)^-1 P]_ii on the grid: each channel's force to its own displacement
+        with every PPF (and integral) loop closed [m/N], shape (n_freq, n_act)."""
+        c = self.controller_response(filter_hz, damping, k_ppf)
+        c = c[:, None] if c.ndim == 1 else c
+        lhs = np.eye(self.n_act)[None] - self.p * c[:, None, :]
+        return np.diagonal(np.linalg.solve(lhs, self.p), axis1=1, axis2=2)
+
+    def closed_loop_matrix(self, filter_hz: float, damping: float, k_ppf,
+                           tone: tuple | None = None) -> np.ndarray:
+        """A of the sampled closed loop: modal ZOH strip, 5 PPF filters, 5 integrators and,
+        with ``tone`` = (frequency [Hz], ToneSettings), 5 tone rejectors (control.ToneRejector
+        in its linear range, at a fixed frequency: a resonator at e^{+-j w dt})."""
         n_act, dt = self.n_act, self.band.dt_s
         k = np.broadcast_to(np.asarray(k_ppf, dtype=float), (n_act,))
         # modal state scaled to [w eta, eta'] (entries of order 1: eigvals converges in
@@ -237,12 +248,58 @@ class SampledStrip:
             a[:n, ii:] = b_p
             a[ii:, :n] = -ki * c_p
             a[ii:, ii:] = eye
-        return a
+        if tone is None:
+            return a
+        return _with_tone(a, b_p, c_p, n, n_act, dt, *tone)
 
     def spectral_radius(self, filter_hz: float, damping: float, k_ppf) -> float:
         """Largest |eigenvalue| of the sampled closed loop (< 1: stable)."""
         a = self.closed_loop_matrix(filter_hz, damping, k_ppf)
         return float(np.abs(np.linalg.eigvals(a)).max())
+
+
+def _with_tone(a, b_p, c_p, n, n_act, dt, frequency_hz, settings) -> np.ndarray:
+    """Append the tone rejectors' states to a sampled closed loop ``a``.
+
+    Per channel (control.ToneRejector, linear range, fixed f): washout
+    x[k] = h (x[k-1] + y[k] - y[k-1]), h = 1 / (1 + 2 pi f_w dt); rotated amplitude
+    R[k] = Theta[k] e^{j psi[k]} = R[k-1] e^{j w dt} - mu x[k] with
+    mu = 2 rate dt conj(G) / |G|^2; force Re R[k].  States (x, y, Re R, Im R)[k-1].
+    """
+    rot = complex(math.cos(2 * math.pi * frequency_hz * dt),
+                  math.sin(2 * math.pi * frequency_hz * dt))
+    s = settings
+    path = [s.path(frequency_hz)] * n_act if not isinstance(s, (list, tuple)) else \
+        [x.path(frequency_hz) for x in s]
+    rate = s.rate_per_s if not isinstance(s, (list, tuple)) else s[0].rate_per_s
+    washout = s.washout_hz if not isinstance(s, (list, tuple)) else s[0].washout_hz
+    mu = np.array([2 * rate * dt * g.conjugate() / abs(g) ** 2 for g in path])
+    h = 1.0 / (1.0 + 2 * math.pi * washout * dt)
+    size0 = a.shape[0]
+    size = size0 + 4 * n_act
+    out = np.zeros((size, size))
+    out[:size0, :size0] = a
+    ix, iy, ir, im = (size0 + q * n_act for q in range(4))
+    eye = np.eye(n_act)
+    # rows in terms of the state at k (plant x[k], ..., tone states at k-1)
+    x_row = np.zeros((n_act, size))  # washout x[k]
+    x_row[:, :n] = h * c_p
+    x_row[:, ix:iy] = h * eye
+    x_row[:, iy:ir] = -h * eye
+    r_re = np.zeros((n_act, size))  # R[k] = rot R[k-1] - mu x[k]
+    r_im = np.zeros((n_act, size))
+    r_re[:, ir:im] = rot.real * eye
+    r_re[:, im:] = -rot.imag * eye
+    r_im[:, ir:im] = rot.imag * eye
+    r_im[:, im:] = rot.real * eye
+    r_re -= mu.real[:, None] * x_row
+    r_im -= mu.imag[:, None] * x_row
+    out[ix:iy] = x_row
+    out[iy:ir, :n] = c_p
+    out[ir:im] = r_re
+    out[im:] = r_im
+    out[:n] += b_p @ r_re  # the tone force Re R[k] is part of u[k]
+    return out
 
 
 class _ModalForm:
@@ -572,3 +629,54 @@ def simulated_broadband_db(sim, settings, duration_s: float = 14.0, cutoff_hz: f
         energy += sample.displacement_m ** 2
     return {'energy_m2': energy.tolist(), 'mean_energy_m2': float(energy.mean()),
             'peak_force_n': peak_force, 'contact': bool(sample.contact)}
+
+
+def tone_stability(tuner: BroadbandTuner, tension_n: float, k_crit: float, margin: float,
+                   tone_settings, tone_hz=(1.0, 3.0, 5.0, 7.5), gain_fractions=(0.5, 1.0),
+                   methods=TUNINGS) -> list:
+    """Spectral radius of the sampled closed loop with the tone rejectors on every channel,
+    for the tunings the scheduler can choose at one tension: each method, its gain and
+    the lower gains of a rise ramp or a guard cap (``gain_fractions`` of it), at each
+    tone frequency.  Returns one dict per case (radius < 1: stable)."""
+    out = []
+    strip = tuner.sampled(validate_tension(tension_n))
+    for method in methods:
+        tuning = tuner.tune(tension_n, k_crit, margin, method, check_sampled=False)
+        settings = tone_settings(strip, tuning) if callable(tone_settings) else tone_settings
+        for frac in gain_fractions:
+            k = frac * tuning.k_ppf
+            base = strip.spectral_radius(tuning.filter_frequency_hz, tuning.filter_damping, k)
+            for f in tone_hz:
+                a = strip.closed_loop_matrix(tuning.filter_frequency_hz,
+                                             tuning.filter_damping, k,
+                                             tone=(f, settings))
+                out.append({'tension_kgf': n_to_kgf(tension_n), 'tuning': method,
+                            'k_ppf': k, 'k_ratio': k / k_crit, 'tone_hz': float(f),
+                            'spectral_radius': float(np.abs(np.linalg.eigvals(a)).max()),
+                            'without_tone': base})
+    return out
+
+
+def tone_path_settings(strip: SampledStrip, tuning: Tuning, base=None,
+                       freqs_hz=None) -> list:
+    """Per-channel ToneSettings whose secondary-path table is the sampled model's: G_ii(f)
+    = W(z) [(I - P C)^-1 P]_ii(z) with the PPF tuning's loops closed and the rejector's
+    washout W, on ``freqs_hz`` (default 1-15 Hz every 0.2 Hz, points of the band grid)."""
+    from .control import ToneSettings
+    base = base if base is not None else ToneSettings()
+    grid = strip.freqs_hz
+    if freqs_hz is None:
+        freqs_hz = np.arange(1.0, 15.0 + 1e-9, 0.2)
+    idx = np.unique(np.clip(np.round(np.asarray(freqs_hz) / (grid[1] - grid[0])).astype(int),
+                            1, grid.size - 1))
+    local = strip.local_path(tuning.filter_frequency_hz, tuning.filter_damping,
+                             tuning.k_ppf)[idx]
+    dt = strip.band.dt_s
+    zi = strip.zinv[idx]
+    h = 1.0 / (1.0 + 2 * math.pi * base.washout_hz * dt)
+    washout = h * (1.0 - zi) / (1.0 - h * zi)
+    path = local * washout[:, None]
+    f = tuple(float(v) for v in grid[idx])
+    return [base.with_(path_freqs_hz=f, path_gain_m_per_n=tuple(np.abs(path[:, j])),
+                       path_phase_rad=tuple(np.unwrap(np.angle(path[:, j]))))
+            for j in range(strip.n_act)]
