@@ -88,3 +88,78 @@ def write_session_bag(folder, rate_hz=500.0, phase_s=4.0, open_amp_m=1e-3, ctrl_
             bag.flush()
     bag.close()
     return phase_s
+
+
+def parameter_event(node, name, values):
+    """rcl_interfaces/ParameterEvent: node changed `name` to a double array."""
+    import numpy as np
+    T = TYPESTORE.types
+    value = T['rcl_interfaces/msg/ParameterValue'](
+        type=8, bool_value=False, integer_value=0, double_value=0.0, string_value='',
+        byte_array_value=np.zeros(0, np.uint8), bool_array_value=np.zeros(0, np.bool_),
+        integer_array_value=np.zeros(0, np.int64),
+        double_array_value=np.asarray(values, float), string_array_value=[])
+    stamp = T['builtin_interfaces/msg/Time'](sec=0, nanosec=0)
+    msg = T['rcl_interfaces/msg/ParameterEvent'](
+        stamp=stamp, node=node, new_parameters=[],
+        changed_parameters=[T['rcl_interfaces/msg/Parameter'](name=name, value=value)],
+        deleted_parameters=[])
+    return TYPESTORE.serialize_cdr(msg, 'rcl_interfaces/msg/ParameterEvent')
+
+
+def diagnostic_error(name, message):
+    T = TYPESTORE.types
+    stamp = T['builtin_interfaces/msg/Time'](sec=0, nanosec=0)
+    header = T['std_msgs/msg/Header'](stamp=stamp, frame_id='')
+    status = T['diagnostic_msgs/msg/DiagnosticStatus'](level=b'\x02'[0], name=name,
+                                                       message=message, hardware_id='',
+                                                       values=[])
+    msg = T['diagnostic_msgs/msg/DiagnosticArray'](header=header, status=[status])
+    return TYPESTORE.serialize_cdr(msg, 'diagnostic_msgs/msg/DiagnosticArray')
+
+
+def write_commissioning_bag(folder, data, plant_parameters, with_test_force=True,
+                            fault_at_s=None):
+    """A commissioning recording from an identification.ExcitationData record.
+
+    Gaps (nominal 15 mm - y) stamped with simulated time from T0_NS, logged 1 ms later;
+    the tension readings; the plant's test-force changes as parameter events (unless
+    ``with_test_force`` is False); the plant's parameter snapshot as the recorder stores
+    it; optionally an ERROR on /diagnostics at ``fault_at_s``.
+    """
+    import numpy as np
+    import yaml
+    bag = BagWriter(folder, chunk_interval_s=1e9)
+    best = [default_qos('best_effort', depth=2)]
+    gaps = bag.add_topic('/strip/gaps', 'sensor_msgs/msg/JointState', best)
+    tension = bag.add_topic('/strip/tension', 'std_msgs/msg/Float64',
+                            [default_qos('reliable', 'transient_local', depth=1)])
+    events = bag.add_topic('/parameter_events', 'rcl_interfaces/msg/ParameterEvent',
+                           [default_qos('reliable', depth=1000)])
+    diag = bag.add_topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray',
+                         [default_qos('reliable', depth=10)])
+    snapshot = {'/strip_sim': {'ros__parameters': dict(plant_parameters)}}
+    bag.add_attachment('parameters/strip_sim.yaml', yaml.safe_dump(snapshot).encode())
+    pending = []
+    for t, v in data.tension:
+        pending.append((t, tension, float64(v)))
+    if with_test_force:
+        for c in data.changes[1:]:
+            pending.append((c.time_s, events,
+                            parameter_event('/strip_sim', 'test_force.n', c.force_n)))
+    if fault_at_s is not None:
+        pending.append((fault_at_s, diag, diagnostic_error(
+            'strip_sim', 'contact: the strip touched the +z magnet of channel 3')))
+    pending.sort(key=lambda p: p[0])
+    names = [f'gap_{i + 1}' for i in range(5)]
+    j = 0
+    for k, (t, y) in enumerate(zip(data.time_s, data.displacement_m)):
+        stamp = T0_NS + int(round(t * 1e9))
+        while j < len(pending) and pending[j][0] <= t:
+            bag.write(pending[j][1], stamp + 10**6, pending[j][2])
+            j += 1
+        bag.write(gaps, stamp + 10**6, joint_state(stamp, k, 0.015 - np.asarray(y),
+                                                   names=names))
+        if (k + 1) % 2000 == 0:
+            bag.flush()
+    bag.close()

@@ -1,4 +1,4 @@
-"""`strip-bag`: record, play, info, analyze and recover strip stabilizer sessions.
+"""`strip-bag`: record, play, info, analyze, identify and recover strip stabilizer sessions.
 
 User errors print one line `strip-bag: error: ...` and exit 2; rclpy is imported only by
 `record` and `play`.
@@ -68,6 +68,16 @@ def build_parser() -> argparse.ArgumentParser:
                      help='sliding window of RMS and peak [s]')
     ana.add_argument('--no-progress', action='store_true')
 
+    ident = sub.add_parser('identify', help='DC gain, K_crit, modes and a calibrated model '
+                           'from a commissioning recording')
+    ident.add_argument('bag', metavar='BAG')
+    ident.add_argument('--out', metavar='DIR', help='output folder (default: '
+                       'BAG/identification)')
+    ident.add_argument('--json', action='store_true', help='print the result as JSON')
+    ident.add_argument('--roll-hz', type=_positive(float), metavar='HZ',
+                       help='roll-tone frequency to fit out (default: the plant parameter '
+                       'in the recording)')
+
     recv = sub.add_parser('recover', help='rebuild a complete, indexed copy of a damaged bag')
     recv.add_argument('bag', metavar='BAG')
     recv.add_argument('--output', metavar='NEW_BAG',
@@ -132,6 +142,18 @@ def cmd_analyze(args) -> int:
     return 0
 
 
+def cmd_identify(args) -> int:
+    # one BLAS thread: the fit factors K(T) many times, multi-threaded OpenBLAS on busy
+    # cores is several times slower
+    os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+    import json
+
+    from strip_bag.identify import identify, summary
+    result = identify(args.bag, args.out, roll_hz=args.roll_hz)
+    print(json.dumps(result, indent=1) if args.json else summary(result))
+    return 0
+
+
 def cmd_recover(args) -> int:
     from strip_bag.recover import recover
     report = recover(args.bag, args.output)
@@ -140,7 +162,7 @@ def cmd_recover(args) -> int:
 
 
 COMMANDS = {'record': cmd_record, 'play': cmd_play, 'info': cmd_info,
-            'analyze': cmd_analyze, 'recover': cmd_recover}
+            'analyze': cmd_analyze, 'identify': cmd_identify, 'recover': cmd_recover}
 
 
 def main(argv=None) -> int:

@@ -284,9 +284,10 @@ def estimate_dc_gain(data: ExcitationData, roll_hz: float | None = None,
     IdentificationError when an actuator was not excited at a tension or there are too
     few plateaus.
     """
-    if data.time_s.size < 2 or not data.changes:
-        raise IdentificationError('no test-force changes in the record: the DC gain needs '
-                                  'a test force on each actuator (commissioning scenario)')
+    if data.time_s.size < 2 or not any(any(c.force_n) for c in data.changes):
+        raise IdentificationError('no test force in the record: the DC gain needs a test '
+                                  'force on each actuator in turn (the commissioning '
+                                  "scenario, the plant's test_force.n)")
     windows = plateau_windows(data, settle_s=settle_s)
     means = window_means(data, windows, roll_hz)
     if not means:
@@ -366,8 +367,9 @@ def estimate_dc_gain(data: ExcitationData, roll_hz: float | None = None,
             max_displacement_m=float(np.max(np.abs(y_all - np.median(y_all, axis=0)))),
             covariance=cov_sym, windows=group))
     if not results:
-        raise IdentificationError('no tension with a test force on the actuators: the '
-                                  'record has no usable excitation')
+        raise IdentificationError('no plateau of test force at a steady tension: the record '
+                                  'has no usable excitation (run the commissioning '
+                                  'scenario)')
     return results
 
 
@@ -707,3 +709,35 @@ def simulate_commissioning(sim, plan: CommissioningPlan) -> ExcitationData:
         t[k] = sample.time_s
         y[k] = g0 - sample.gaps_m
     return ExcitationData(t, y, None, changes, readings)
+
+
+def model_modes(params: StripParameters, tension_n: float, k_neg=0.0,
+                thickness_scale: float = 1.0, n_modes: int = 12,
+                visibility: float = 0.05) -> list[tuple[float, float]]:
+    """Modes of the (corrected) model seen at the sensors: [(frequency [Hz], damping)].
+
+    K = r^3 K_bend + T K_geo - B diag(k) B^T, M = r M (r = thickness_scale, T the true
+    tension [N]); damping of the simulator's Rayleigh model, beta omega / 2.  A mode
+    counts as seen when its largest sensor amplitude is ``visibility`` of its peak.
+    """
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+    from .krylov import DEFAULT_BETA
+    from .modal import LABEL_GRID, _grid_operator
+    model = build_fe_model(params)
+    k = np.broadcast_to(np.asarray(k_neg, dtype=float), (params.n_actuators,))
+    b = sp.csc_matrix(model.inputs)
+    stiff = (thickness_scale ** 3 * model.bending + tension_n * model.geometric
+             - b @ sp.diags(k) @ b.T).tocsc()
+    vals, vecs = spla.eigsh(stiff, k=n_modes, M=thickness_scale * model.mass, sigma=0.0,
+                            which='LM')
+    order = np.argsort(vals)
+    vals, vecs = vals[order], vecs[:, order]
+    grid, _ = _grid_operator(model, *LABEL_GRID)
+    seen = np.abs(model.outputs @ vecs).max(axis=0) / np.abs(grid @ vecs).max(axis=0)
+    out = []
+    for lam, s in zip(vals, seen):
+        if lam > 0 and s >= visibility:
+            w = math.sqrt(lam)
+            out.append((w / (2 * math.pi), 0.5 * DEFAULT_BETA * w))
+    return out
