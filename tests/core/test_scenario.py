@@ -147,8 +147,8 @@ def _child(tmp_path, name, code):
 
 def test_process_manager_escalates_and_reaps(tmp_path):
     pm = ProcessManager(stop_timeout_s=0.5)
-    polite = ('import time, sys\nprint("ready", flush=True)\n'
-              'try:\n    time.sleep(60)\nexcept KeyboardInterrupt:\n    sys.exit(0)\n')
+    polite = ('import time, sys\ntry:\n    print("ready", flush=True)\n    time.sleep(60)\n'
+              'except KeyboardInterrupt:\n    sys.exit(0)\n')
     stubborn = ('import signal, time\nsignal.signal(signal.SIGINT, signal.SIG_IGN)\n'
                 'signal.signal(signal.SIGTERM, signal.SIG_IGN)\nprint("ready", flush=True)\n'
                 'time.sleep(60)\n')
@@ -166,11 +166,12 @@ def test_process_manager_stops_the_recorder_last(tmp_path):
     """The recorder gets its stop signal only once the others have exited."""
     pm = ProcessManager(stop_timeout_s=2.0)
     marker = tmp_path / 'node-alive'
+    # "ready" is printed inside the try: a SIGINT right after it must reach the handler
     node = (f'import time, sys, pathlib\np = pathlib.Path({str(marker)!r})\np.touch()\n'
-            'print("ready", flush=True)\ntry:\n    time.sleep(60)\n'
+            'try:\n    print("ready", flush=True)\n    time.sleep(60)\n'
             'except KeyboardInterrupt:\n    time.sleep(0.3)\n    p.unlink()\n    sys.exit(0)\n')
     recorder = (f'import time, sys, pathlib\np = pathlib.Path({str(marker)!r})\n'
-                'print("ready", flush=True)\ntry:\n    time.sleep(60)\n'
+                'try:\n    print("ready", flush=True)\n    time.sleep(60)\n'
                 'except KeyboardInterrupt:\n'
                 '    print("node alive at stop:", p.exists(), flush=True)\n    sys.exit(0)\n')
     pm.start(_child(tmp_path, 'rec', recorder), ready_timeout_s=20)
