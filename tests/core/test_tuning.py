@@ -48,7 +48,7 @@ def test_sampled_strip_is_the_zoh_of_the_reduced_model(fe):
     strip = SampledStrip(red, T600, band)
     a, b, c = red.state_space(T600)
     ad, bd = zoh_discretize(a, b, band.dt_s)
-    for i in (0, 7, 23, 50):
+    for i in (0, 7, 15, 23, strip.freqs_hz.size - 1):
         z = np.exp(2j * np.pi * strip.freqs_hz[i] * band.dt_s)
         ref = c @ np.linalg.solve(z * np.eye(ad.shape[0]) - ad, bd)
         assert np.abs(strip.p[i] - ref).max() <= 1e-9 * np.abs(ref).max()

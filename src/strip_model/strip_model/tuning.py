@@ -66,10 +66,11 @@ def _positive(name: str, value, high: float = math.inf) -> float:
 class BandSettings:
     """What the tuning minimises and with which controller (SI units).
 
-    ``f_max_hz`` upper end of the band (0 to f_max), ``resolution_hz`` spacing of the
-    frequency grid (the open-loop resonances are 0.3 Hz wide at 600 kgf: 0.1 Hz
-    integrates them to 1e-4 dB of a 0.01 Hz grid), ``dt_s`` the controllers' scan time,
-    ``k_int`` the flatness integral gain [N/(m s)] run beside the PPF (the line's 5000).
+    ``f_max_hz`` upper end of the band (0 to f_max), ``resolution_hz`` finest spacing of
+    the frequency grid (the first resonances are 0.3 Hz wide at 600 kgf; this grid
+    integrates J within 0.01 dB of a uniform 0.01 Hz one at 400-1500 kgf), ``dt_s`` the
+    controllers' scan time, ``k_int`` the flatness integral gain [N/(m s)] run beside
+    the PPF (the line's 5000).
     """
 
     f_max_hz: float = 50.0
@@ -86,8 +87,13 @@ class BandSettings:
 
     @property
     def freqs_hz(self) -> np.ndarray:
-        n = int(round(self.f_max_hz / self.resolution_hz))
-        return np.linspace(0.0, self.f_max_hz, n + 1)
+        """The grid: ``resolution_hz`` up to 12 Hz (the lightly damped first modes), twice
+        that to 25 Hz and five times above (Rayleigh damping widens the resonances as f^2)."""
+        r, top = self.resolution_hz, self.f_max_hz
+        parts = [np.arange(0.0, min(12.0, top), r), np.arange(12.0, min(25.0, top), 2 * r),
+                 np.arange(25.0, top, 5 * r), [top]]
+        f = np.concatenate(parts)
+        return np.unique(np.round(f[f <= top], 9))
 
 
 def _trapezoid_weights(freqs: np.ndarray) -> np.ndarray:
@@ -456,7 +462,7 @@ def optimise(strip: SampledStrip, k_crit: float, margin: float,
     simplex = [x0] + [tuple(v + (0.15 if i == j else 0.0) * (1 if v + 0.15 <= hi[i] else -1)
                             for j, v in enumerate(x0)) for i in range(3)]
     res = minimize(cost, x0, method='Nelder-Mead', bounds=list(zip(lo, hi)),
-                   options={'xatol': 2e-3, 'fatol': 2e-4, 'maxfev': 400,
+                   options={'xatol': 5e-3, 'fatol': 1e-3, 'maxfev': 400,
                             'initial_simplex': np.array(simplex)})
     f, xi, r = math.exp(res.x[0]), float(res.x[1]), float(res.x[2])
     return Tuning('broadband', strip.tension_n, f, xi, r * k_max, k_crit, margin,
@@ -667,8 +673,8 @@ def tone_path_settings(strip: SampledStrip, tuning: Tuning, base=None,
     grid = strip.freqs_hz
     if freqs_hz is None:
         freqs_hz = np.arange(1.0, 15.0 + 1e-9, 0.2)
-    idx = np.unique(np.clip(np.round(np.asarray(freqs_hz) / (grid[1] - grid[0])).astype(int),
-                            1, grid.size - 1))
+    nearest = np.abs(grid[None, :] - np.asarray(freqs_hz, dtype=float)[:, None]).argmin(axis=1)
+    idx = np.unique(np.clip(nearest, 1, grid.size - 1))
     local = strip.local_path(tuning.filter_frequency_hz, tuning.filter_damping,
                              tuning.k_ppf)[idx]
     dt = strip.band.dt_s
