@@ -149,7 +149,9 @@ class ScheduleSettings:
     valid tension range [N], ``rise_rate_n_per_m_s`` the largest rise of K_PPF [N/m per
     s], ``rise_deadband_n`` the tension rise [N] needed before the gain follows upwards,
     ``rise_hold_s`` how long [s] every reading must have stayed that high,
-    ``magnet_negative_stiffness_n_per_m`` k_neg >= 0 per actuator [N/m].
+    ``magnet_negative_stiffness_n_per_m`` k_neg >= 0 per actuator [N/m], ``tuning`` the PPF
+    tuning the caller computes and passes to :meth:`GainSchedule.apply_tuning`
+    ('broadband': strip_model.tuning's optimum; 'paper': 5 Hz, 0.7, margin K_crit).
     """
 
     margin: float = 0.8
@@ -159,6 +161,7 @@ class ScheduleSettings:
     rise_deadband_n: float = 50.0
     rise_hold_s: float = 1.0
     magnet_negative_stiffness_n_per_m: float = 0.0
+    tuning: str = 'broadband'
 
     def __post_init__(self) -> None:
         _number('margin', self.margin, 0.0, 1.0, open_low=True)
@@ -171,6 +174,8 @@ class ScheduleSettings:
         _number('rise_hold_s [s]', self.rise_hold_s, 0.0, 3600.0)
         _number('magnet_negative_stiffness_n_per_m [N/m]',
                 self.magnet_negative_stiffness_n_per_m, 0.0, 1e7)
+        if self.tuning not in ('broadband', 'paper'):
+            raise ValueError(f"tuning must be 'broadband' or 'paper', got {self.tuning!r}")
 
     def with_(self, **changes) -> 'ScheduleSettings':
         return dataclasses.replace(self, **changes)
@@ -194,6 +199,10 @@ class Decision:
     width_m: float
     thickness_m: float
     event: str = ''
+    tuning: str | None = None  # method of the PPF tuning in force, None: gain only
+    filter_frequency_hz: float | None = None  # its filter [Hz]
+    filter_damping: float | None = None
+    predicted_broadband_db: float | None = None  # its 0-50 Hz figure (tuning.py)
 
 
 class GainSchedule:
@@ -221,6 +230,7 @@ class GainSchedule:
         self._rising_to_n = -math.inf  # grid tension of the rise last returned
         self.ceiling_n: float | None = None  # highest tension a rise may go to [N]
         self.ceiling_reason = ''
+        self.tuning = None  # the PPF tuning in force (apply_tuning), None: gain only
         first = self.limits.limit(self.params, self.settings.tension_min_n)
         self._safe_tension_n = first.tension_n
         self._set_limit(first)
@@ -241,6 +251,28 @@ class GainSchedule:
         self.limit = lim
         self.k_crit_true = lim.k_crit - self.k_neg
         self.k_target = self.settings.margin * max(self.k_crit_true, 0.0)
+        tuning = getattr(self, 'tuning', None)
+        if tuning is not None:  # until the new limit's tuning comes: never above the last
+            self.k_target = min(self.k_target, tuning.k_ppf)
+
+    def apply_tuning(self, tuning, event: str = '') -> float:
+        """Use a PPF tuning (strip_model.tuning.Tuning: filter, damping, gain) computed for
+        the limit in use: its gain becomes the target, never above margin (K_crit -
+        k_neg); a lower target applies at once, a higher one ramps.  A tuning for another
+        tension, bound or method than the one in force is ignored (stale)."""
+        bound = self.settings.margin * max(self.k_crit_true, 0.0)
+        if (abs(tuning.tension_n - self.limit.tension_n) > 1e-6
+                or tuning.method != self.settings.tuning
+                or abs(tuning.k_crit * tuning.margin - bound) > 1e-6 * max(bound, 1.0)):
+            return self.k_applied
+        self.tuning = tuning
+        self.k_target = min(bound, tuning.k_ppf)
+        if self.k_target < self.k_applied:
+            self.k_applied = self.k_target
+        self.k_applied = self._cap(self.k_applied)
+        if event:
+            self.event = event
+        return self.k_applied
 
     def _cap(self, k: float) -> float:
         return k if self.cap is None else min(k, self.cap)
@@ -456,7 +488,14 @@ class GainSchedule:
                         margin=self.settings.margin, k_target=self.k_target,
                         k_applied=self.k_applied, cap=self.cap, compute_s=lim.compute_s,
                         width_m=self.params.width_m, thickness_m=self.params.thickness_m,
-                        event=self.event)
+                        event=self.event,
+                        tuning=None if self.tuning is None else self.tuning.method,
+                        filter_frequency_hz=None if self.tuning is None
+                        else self.tuning.filter_frequency_hz,
+                        filter_damping=None if self.tuning is None
+                        else self.tuning.filter_damping,
+                        predicted_broadband_db=None if self.tuning is None
+                        else self.tuning.predicted_broadband_db)
 
 
 # --- instability guard ----------------------------------------------------------------

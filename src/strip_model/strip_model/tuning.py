@@ -686,3 +686,76 @@ def tone_path_settings(strip: SampledStrip, tuning: Tuning, base=None,
     return [base.with_(path_freqs_hz=f, path_gain_m_per_n=tuple(np.abs(path[:, j])),
                        path_phase_rad=tuple(np.unwrap(np.angle(path[:, j]))))
             for j in range(strip.n_act)]
+
+
+class ScheduledTunings:
+    """The tunings a gain schedule uses, per coil and limit, cached and thread safe.
+
+    ``compute(params, tension_n, k_crit_true, margin, method)`` builds the coil's tuner
+    once (its FE model and basis: seconds, in the scheduler's worker thread), tunes
+    (tens of ms) and checks the sampled loop (spectral radius); with the tone rejection it
+    also gives the per-channel path tables of that tuning.  ``cached(...)`` answers at
+    once from the cache (None when not computed): what a fall uses with a cached limit.
+    """
+
+    def __init__(self, band: BandSettings | None = None, negative_stiffness_n_per_m=0.0,
+                 tone_base=None, check_sampled: bool = True, cache_size: int = 256,
+                 tuner_factory=None):
+        import threading
+        from collections import OrderedDict
+        self.band = band or BandSettings()
+        self.k_neg = float(negative_stiffness_n_per_m)
+        self.tone_base = tone_base
+        self.check_sampled = check_sampled
+        self._factory = tuner_factory or (lambda params: BroadbandTuner(
+            params, self.band, negative_stiffness_n_per_m=self.k_neg))
+        self._tuners: OrderedDict = OrderedDict()
+        self._cache: OrderedDict = OrderedDict()
+        self._size = int(cache_size)
+        self._lock = threading.Lock()
+
+    @staticmethod
+    def _key(params, tension_n, k_crit_true, margin, method):
+        return (params, round(float(tension_n), 6), round(float(k_crit_true), 6),
+                round(float(margin), 9), method)
+
+    def tuner(self, params: StripParameters) -> BroadbandTuner:
+        with self._lock:
+            hit = self._tuners.get(params)
+        if hit is None:
+            hit = self._factory(params)
+            with self._lock:
+                self._tuners[params] = hit
+                while len(self._tuners) > 4:
+                    self._tuners.popitem(last=False)
+        return hit
+
+    def cached(self, params, tension_n, k_crit_true, margin, method):
+        """(Tuning, tone settings per channel or None) from the cache, or None."""
+        with self._lock:
+            return self._cache.get(self._key(params, tension_n, k_crit_true, margin, method))
+
+    def compute(self, params, tension_n, k_crit_true, margin, method='broadband'):
+        """(Tuning, tone settings per channel or None) for this limit (cached)."""
+        key = self._key(params, tension_n, k_crit_true, margin, method)
+        hit = self.cached(params, tension_n, k_crit_true, margin, method)
+        if hit is not None:
+            return hit
+        if k_crit_true <= 0:
+            raise ValueError(f'no stable gain: K_crit - k_neg = {k_crit_true:.1f} N/m')
+        tuner = self.tuner(params)
+        tuning = tuner.tune(tension_n, k_crit_true, margin, method,
+                            check_sampled=self.check_sampled)
+        if not tuning.stable:
+            raise ValueError(f'{method} tuning at {tension_n:.1f} N is not stable on the '
+                             f'sampled loop (spectral radius '
+                             f'{tuning.sampled_spectral_radius:.6f})')
+        tones = None
+        if self.tone_base is not None:
+            tones = tone_path_settings(tuner.sampled(tuning.tension_n), tuning, self.tone_base)
+        result = (tuning, tones)
+        with self._lock:
+            self._cache[key] = result
+            while len(self._cache) > self._size:
+                self._cache.popitem(last=False)
+        return result
