@@ -219,7 +219,7 @@ class GainSchedule:
 
     def __init__(self, settings: ScheduleSettings | None = None,
                  params: StripParameters | None = None,
-                 limits: StabilityLimits | None = None):
+                 limits: StabilityLimits | None = None, carriages=None):
         self.settings = settings or ScheduleSettings()
         self.params = params or StripParameters()
         self.limits = limits or StabilityLimits()
@@ -231,6 +231,8 @@ class GainSchedule:
         self.ceiling_n: float | None = None  # highest tension a rise may go to [N]
         self.ceiling_reason = ''
         self.tuning = None  # the PPF tuning in force (apply_tuning), None: gain only
+        self.carriages = carriages  # CarriageSettings: magnets follow the width, or None
+        self.carriage_hold_until_s: float | None = None
         first = self.limits.limit(self.params, self.settings.tension_min_n)
         self._safe_tension_n = first.tension_n
         self._set_limit(first)
@@ -266,6 +268,7 @@ class GainSchedule:
                 or abs(tuning.k_crit * tuning.margin - bound) > 1e-6 * max(bound, 1.0)):
             return self.k_applied
         self.tuning = tuning
+        self._tuned_params = self.params
         self.k_target = min(bound, tuning.k_ppf)
         if self.k_target < self.k_applied:
             self.k_applied = self.k_target
@@ -275,6 +278,8 @@ class GainSchedule:
         return self.k_applied
 
     def _cap(self, k: float) -> float:
+        if self.carriage_hold_until_s is not None:
+            return 0.0  # the carriages are moving: no PPF until they arrived
         return k if self.cap is None else min(k, self.cap)
 
     def apply_limit(self, lim: StabilityLimit, event: str = '') -> float:
@@ -429,7 +434,9 @@ class GainSchedule:
         return kind
 
     def update_time(self, t_s: float) -> str:
-        """tick() and apply synchronously: completes a rise whose hold has elapsed."""
+        """tick() and apply synchronously: completes a rise whose hold has elapsed (and
+        releases a carriage hold that is over)."""
+        self.release_carriage_hold(t_s)
         kind, tension = self.tick(t_s)
         if kind == 'rise':
             self.apply_limit(self.limits.limit(self.params, tension),
@@ -438,10 +445,47 @@ class GainSchedule:
 
     # --- coil, time, cap ----------------------------------------------------------------
     def coil_params(self, width_m, thickness_m) -> StripParameters:
-        """Validated geometry of a new coil (raises ValueError with the reason)."""
+        """Validated geometry of a new coil (raises ValueError with the reason).  With
+        ``carriages`` the magnets follow the width (strip_model.carriages): the offsets
+        of the new coil, or ValueError when a carriage cannot reach its place."""
         width = _number('coil width_m [m]', width_m, 0.0, 10.0, open_low=True)
         thick = _number('coil thickness_m [m]', thickness_m, 0.0, 0.05, open_low=True)
-        return self.params.with_(width_m=width, thickness_m=thick)
+        if self.carriages is None:
+            return self.params.with_(width_m=width, thickness_m=thick)
+        return self.params.with_(width_m=width, thickness_m=thick,
+                                 actuator_offsets_m=self.carriages.offsets(width))
+
+    def start_carriage_move(self, params: StripParameters, t_s: float) -> float:
+        """The carriages start moving to the new coil's offsets at time t [s]: the gain
+        goes to zero at once and stays there until they arrived (``speed_m_s``) and the
+        new coil's limit (and tuning) are in force (:meth:`update_time` releases it, then
+        the gain rises by the ramp).  Returns the time of arrival [s]."""
+        from .carriages import CarriageMove
+        if self.carriages is None:
+            raise ValueError('no carriages configured')
+        move = CarriageMove(self.params.actuator_offsets_m, params.actuator_offsets_m,
+                            self.carriages.speed_m_s, t_s)
+        self.carriage_hold_until_s = float(t_s) + move.duration_s
+        self.k_applied = 0.0
+        places = ', '.join(f'{x:+.3f}' for x in params.actuator_offsets_m)
+        self.event = (f'carriages moving to {places} m, {move.duration_s:.1f} s: PPF off '
+                      'until they arrive')
+        return self.carriage_hold_until_s
+
+    def release_carriage_hold(self, t_s: float) -> bool:
+        """Release the hold once the carriages arrived and the limit in force is the
+        present coil's (and its tuning, if one was applied before); True when released."""
+        until = self.carriage_hold_until_s
+        if until is None or float(t_s) < until - 1e-9 or self.limit.params != self.params:
+            return False
+        if self.tuning is not None and abs(self.tuning.tension_n - self.limit.tension_n) > 1e-6:
+            return False
+        tuned_for = getattr(self, '_tuned_params', None)
+        if self.tuning is not None and tuned_for != self.params:
+            return False
+        self.carriage_hold_until_s = None
+        self.event = 'carriages arrived, new coil limit in force: PPF rises again'
+        return True
 
     def set_params(self, params: StripParameters, lim: StabilityLimit | None = None) -> float:
         """Switch to a new coil geometry and reschedule at the tension in use."""
