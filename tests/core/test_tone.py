@@ -183,3 +183,16 @@ def test_sampled_loop_stable_at_the_tunings_the_scheduler_can_choose(sim, tuner)
         for case in tone_stability(tuner, tension_n, k_crit, 0.8, tone_path_settings,
                                    tone_hz=(2.0, 5.0, 7.5)):
             assert case['spectral_radius'] < 1.0, case
+
+
+def test_line_speed_input_validated_like_tension():
+    from strip_model.control import LineSpeedInput
+    speed = LineSpeedInput(max_m_s=3.0)
+    assert speed.frequency_hz == 0.0
+    assert speed.update(2.0) == pytest.approx(5.0)
+    for bad in (math.nan, math.inf, -0.1, 3.5, 'fast', None):
+        with pytest.raises(ValueError, match='keeping 2 m/s'):
+            speed.update(bad)
+    assert speed.speed_m_s == 2.0 and speed.rejected == 6
+    with pytest.raises(ValueError):
+        LineSpeedInput(roll_diameter_m=0.0)

@@ -17,7 +17,7 @@ FIGURES = ('fig05_mode_shapes.png', 'fig_table2_frequencies.png', 'fig06_08_comp
 def test_report_end_to_end(paper_report):
     out, _ = paper_report  # `strip-analyze report --out DIR` run once per session
     text = (out / 'report.md').read_text()
-    for n in range(1, 8):
+    for n in range(1, 9):
         assert f'## {n}. ' in text
     for name in FIGURES:
         data = (out / name).read_bytes()

@@ -505,3 +505,41 @@ class ToneRejector:
         self.force_n = (self.theta * complex(math.cos(self.phase_rad),
                                              math.sin(self.phase_rad))).real
         return self.force_n
+
+
+@dataclass
+class LineSpeedInput:
+    """Line speed readings [m/s] validated like the tension: finite and within
+    [``min_m_s``, ``max_m_s``], else rejected with the reason and the last valid value
+    kept.  ``frequency_hz`` is the roll tone of the last valid speed, f = v / (pi D), or 0
+    before the first (no tone known).  Used by the plant and by the controllers."""
+
+    roll_diameter_m: float = 0.4 / math.pi
+    min_m_s: float = 0.0
+    max_m_s: float = 5.0
+    speed_m_s: float | None = None
+    rejected: int = 0
+
+    def __post_init__(self) -> None:
+        _finite_in('roll diameter [m]', self.roll_diameter_m, 0.0, 5.0, open_low=True)
+        _finite_in('line speed max_m_s [m/s]', self.max_m_s, 0.0, 20.0, open_low=True)
+        _finite_in('line speed min_m_s [m/s]', self.min_m_s, 0.0, self.max_m_s)
+
+    @property
+    def frequency_hz(self) -> float:
+        if self.speed_m_s is None:
+            return 0.0
+        return roll_tone_frequency_hz(self.speed_m_s, self.roll_diameter_m)
+
+    def update(self, speed_m_s) -> float:
+        """Take a reading [m/s]; returns the tone frequency [Hz].  ValueError (counted,
+        the last valid speed kept) names the value and the range."""
+        try:
+            value = _finite_in('line speed [m/s]', speed_m_s, self.min_m_s, self.max_m_s)
+        except ValueError as exc:
+            self.rejected += 1
+            kept = ('no speed yet' if self.speed_m_s is None
+                    else f'keeping {self.speed_m_s:g} m/s')
+            raise ValueError(f'{exc}; {kept}') from None
+        self.speed_m_s = value
+        return self.frequency_hz

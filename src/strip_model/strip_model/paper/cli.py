@@ -146,6 +146,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--filters-hz', type=_positive_float, nargs='+', default=[5.0, 20.0],
                    help='PPF filter frequencies [Hz] (default 5 20)')
     p.add_argument('--kint', type=_positive_float, default=10.0, help='K_int [N/(m s)]')
+
+    p = sub.add_parser('beyond', help='beyond the paper: broadband tuning, roll-tone '
+                       'rejection, the narrow coil')
+    _common(p, out_help)
+    p.add_argument('--tension-kgf', type=_positive_float, nargs='+',
+                   default=[600.0, 800.0, 1300.0], help='tensions [kgf] (default 600 800 1300)')
+    p.add_argument('--kint', type=_nonneg_float, default=5000.0,
+                   help="flatness K_int beside the PPF [N/(m s)] (default 5000, the line's)")
+    p.add_argument('--tone-seconds', type=_positive_float, default=6.0,
+                   help='length of each roll-tone simulation [s] (default 6)')
     return parser
 
 
@@ -178,6 +188,11 @@ def _options(args) -> dict:
     if c == 'discrete':
         return {'tension_kgf': args.tension_kgf, 'dt': args.dt,
                 'filters_hz': tuple(args.filters_hz), 'k_int': args.kint}
+    if c == 'beyond':
+        if args.tone_seconds < 3.0:
+            raise ValueError(f'--tone-seconds must be at least 3, got {args.tone_seconds}')
+        return {'tensions_kgf': tuple(args.tension_kgf), 'k_int': args.kint,
+                'tone_seconds': args.tone_seconds}
     return {}
 
 
@@ -229,6 +244,14 @@ def _print_text(name: str, s: dict) -> None:
                   f"{b['eq65_finding']['printed_dc_gain']:.1f}")
         for f in s.get('sampled_loop', {}).get('forms', []):
             print(f"  sampled-loop limit {f['form']}: {f['k_crit_n_per_m']:.4f} N/m")
+    elif name == 'beyond':
+        for r in s['tuning']:
+            print(f"{r['tension_kgf']:.0f} kgf: broadband {r['filter_frequency_hz']:.2f} Hz / "
+                  f"{r['filter_damping']:.2f} / {r['k_ratio']:.2f} K_crit "
+                  f"{r['broadband_db']:+.2f} dB (paper {r['paper_db']:+.2f} dB)")
+        for r in s['tone']:
+            print(f"{r['tension_kgf']:.0f} kgf roll tone with rejection: "
+                  f"{max(r['broadband_tone_db']):+.1f} dB at the worst sensor")
 
 
 def main(argv=None) -> int:

@@ -14,7 +14,8 @@ from typing import Callable
 import numpy as np
 
 from ..params import StripParameters
-from . import closedloop, compliance, csvout, dcgain, discrete, figures, modes, vibration
+from . import (beyond, closedloop, compliance, csvout, dcgain, discrete, figures, modes,
+               vibration)
 
 
 @dataclass(frozen=True)
@@ -478,6 +479,8 @@ PARTS = {
                       figures.vibration, csvout.vibration, section_vibration),
     'discrete': Part('discrete', 'Discrete controllers', discrete.run, discrete.summary,
                      figures.discrete, csvout.discrete, section_discrete),
+    'beyond': Part('beyond', 'Beyond the paper', beyond.run, beyond.summary, beyond.figures,
+                   beyond.csv, beyond.section),
 }
 
 
