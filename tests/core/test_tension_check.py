@@ -93,16 +93,28 @@ def test_estimator_blocks_nan_and_time():
     feed(one, x, block=x.shape[0])
     feed(many, x, block=37)  # blocks need not divide the decimation
     assert one.estimate().frequency_hz == pytest.approx(many.estimate().frequency_hz,
-                                                        abs=1e-9)
+                                                        abs=1e-6)
     lossy = x.copy()
     lossy[::7, 2] = np.nan  # a laser losing readings: left out of the mean
     lossy[100:110, :] = np.nan  # every channel lost: held
     est = ResonanceEstimator()
     feed(est, lossy)
     assert est.estimate().frequency_hz == pytest.approx(10.0, rel=0.05)
-    assert est.estimate(since_s=2.0) is None  # only 4 s after t = 2 s: not enough
+    assert est.estimate(since_s=2.5) is None  # only 3.5 s after t = 2.5 s: not enough
+    # lost samples (best-effort transport): the stamps keep the time axis right
+    kept = np.sort(np.random.default_rng(5).choice(x.shape[0], int(0.9 * x.shape[0]),
+                                                   replace=False))
+    sparse = ResonanceEstimator()
+    for i in range(0, kept.size, 100):
+        idx = kept[i:i + 100]
+        sparse.add(x[idx], (idx + 1) * 1e-3, K600)
+    assert sparse.estimate().frequency_hz == pytest.approx(10.0, rel=0.05)
     est.add(x[:100], 1.0, K600)  # time went back: forget everything
     assert est.estimate() is None
+    feed(est, x[:1000], t0=1.0)
+    feed(est, x[:1000], t0=6.0)  # 4 s lost in a stall: 2 s of data in the last 5 s
+    assert est.span_since(-math.inf) == pytest.approx(6.1, abs=0.02)
+    assert est.estimate() is None  # fewer than half of the window's bins
     with pytest.raises(ValueError, match='band_hz'):
         ResonanceEstimator(band_hz=(10.0, 60.0))
 

@@ -160,33 +160,48 @@ def _refined_peak(freqs: np.ndarray, log_power: np.ndarray, i: int) -> float:
     return float(freqs[i])
 
 
+def _dft_power(x: np.ndarray, t: np.ndarray, freqs: np.ndarray) -> np.ndarray:
+    """|sum x e^{-j 2 pi f t}|^2 at the frequencies f [Hz] for samples at times t [s]
+    (the periodogram of irregularly sampled data; equal to |rfft|^2 on a regular grid).
+    One matrix product: (n_f x n) complex, small for n <= 1000, n_f <= 400."""
+    phase = np.exp(-2j * np.pi * np.outer(freqs, t))
+    return np.abs(phase @ x) ** 2
+
+
+def _regular(n: int, fs_hz: float) -> np.ndarray:
+    return np.arange(n) / fs_hz
+
+
 def remove_lines(x: np.ndarray, fs_hz: float, band_hz: tuple, max_lines: int = 3,
-                 narrowness: float = 30.0, nfft: int = 8192) -> tuple[np.ndarray, list]:
+                 narrowness: float = 30.0, times_s=None) -> tuple[np.ndarray, list]:
     """Subtract spectral lines (sinusoids: roll eccentricity, mains) from x.
 
-    A peak of the Hann periodogram in ``band_hz`` is a line when its power exceeds
-    ``narrowness`` times the power 3 resolution bins (3 fs/n) to either side: a Hann
-    window's line has fallen by more than 40 dB there, a resonance of 2 % damping or
-    more by less than 10 dB at the windows used here.  Each line is fitted by least
-    squares (sine and cosine at the refined frequency) and subtracted.  Returns
-    (cleaned x, line frequencies [Hz])."""
+    A peak of the Hann-weighted periodogram in ``band_hz`` is a line when its power
+    exceeds ``narrowness`` times the power 3 resolution bins (3 / duration) to either
+    side: a Hann window's line has fallen by more than 40 dB there, a resonance of 2 %
+    damping or more by less than 10 dB at the durations used here.  Each line is fitted
+    by least squares (sine and cosine at the refined frequency, at the samples' times
+    ``times_s``, regular at fs when None: lost samples are simply absent) and
+    subtracted.  Returns (cleaned x, line frequencies [Hz])."""
     n = x.size
-    t = np.arange(n) / fs_hz
-    window = np.hanning(n)
-    freqs = np.fft.rfftfreq(nfft, 1.0 / fs_hz)
-    band = (freqs >= band_hz[0]) & (freqs <= band_hz[1])
-    if n < 8 or not np.any(band):
+    t = _regular(n, fs_hz) if times_s is None else np.asarray(times_s, dtype=float)
+    if n < 8:
         return x, []
-    offset = 3.0 * fs_hz / n
+    duration = t[-1] - t[0] + 1.0 / fs_hz
+    window = 0.5 - 0.5 * np.cos(2 * np.pi * (t - t[0] + 0.5 / fs_hz) / duration)
+    step = 0.25 / duration  # 4 points per resolution bin, then a fine grid near the top
+    freqs = np.arange(band_hz[0], band_hz[1] + step / 2, step)
+    offset = 3.0 / duration
     lines = []
     for _ in range(max_lines):
-        power = np.abs(np.fft.rfft(x * window, nfft)) ** 2
-        i = int(np.flatnonzero(band)[np.argmax(power[band])])
-        side = max(power[np.searchsorted(freqs, max(freqs[i] - offset, 0.0))],
-                   power[min(np.searchsorted(freqs, freqs[i] + offset), freqs.size - 1)])
-        if power[i] < narrowness * side:
+        power = _dft_power(x * window, t, freqs)
+        i = int(np.argmax(power))
+        sides = _dft_power(x * window, t, np.array([freqs[i] - offset, freqs[i] + offset]))
+        if power[i] < narrowness * sides.max():
             break
-        f_line = _refined_peak(freqs, np.log(power + 1e-300), i)
+        fine = freqs[i] + np.linspace(-step, step, 21)
+        fine_power = _dft_power(x * window, t, fine)
+        f_line = _refined_peak(fine, np.log(fine_power + 1e-300), int(np.argmax(fine_power)))
         basis = np.column_stack([np.sin(2 * np.pi * f_line * t), np.cos(2 * np.pi * f_line * t)])
         coef, *_ = np.linalg.lstsq(basis, x, rcond=None)
         x = x - basis @ coef
@@ -194,15 +209,31 @@ def remove_lines(x: np.ndarray, fs_hz: float, band_hz: tuple, max_lines: int = 3
     return x, lines
 
 
-def welch_spectrum(x: np.ndarray, fs_hz: float, segment: int, nfft: int = 2048):
-    """(freqs [Hz], mean Hann periodogram of half-overlapping segments [m^2 per bin])."""
-    segment = min(segment, x.size)
-    step = max(segment // 2, 1)
-    window = np.hanning(segment)
-    starts = range(0, x.size - segment + 1, step)
-    segs = np.stack([x[i:i + segment] - x[i:i + segment].mean() for i in starts])
-    power = np.abs(np.fft.rfft(segs * window, nfft, axis=1)) ** 2
-    return np.fft.rfftfreq(nfft, 1.0 / fs_hz), power.mean(axis=0)
+def welch_spectrum(x: np.ndarray, fs_hz: float, segment: int, band_hz: tuple = (0.0, None),
+                   resolution_hz: float = 0.05, times_s=None):
+    """(freqs [Hz], mean Hann-weighted periodogram of half-overlapping segments of
+    ``segment`` sample periods), for samples at ``times_s`` (regular at fs when None;
+    lost samples simply absent).  Frequencies from band_hz[0] to band_hz[1] (fs / 2
+    when None) every ``resolution_hz``."""
+    t = _regular(x.size, fs_hz) if times_s is None else np.asarray(times_s, dtype=float)
+    high = fs_hz / 2 if band_hz[1] is None else band_hz[1]
+    freqs = np.arange(band_hz[0], high + resolution_hz / 2, resolution_hz)
+    length = segment / fs_hz
+    start, end = t[0] - 0.5 / fs_hz, t[-1] + 0.5 / fs_hz
+    if end - start < length:
+        length = end - start
+    starts = np.arange(start, end - length + 1e-9, length / 2)
+    powers = []
+    for s0 in starts:
+        sel = (t >= s0) & (t < s0 + length)
+        if np.count_nonzero(sel) < 8:
+            continue
+        ts, xs = t[sel], x[sel] - x[sel].mean()
+        window = 0.5 - 0.5 * np.cos(2 * np.pi * (ts - s0) / length)
+        powers.append(_dft_power(xs * window, ts, freqs))
+    if not powers:
+        return freqs, np.zeros_like(freqs)
+    return freqs, np.mean(powers, axis=0)
 
 
 def fit_resonance(freqs: np.ndarray, power: np.ndarray, band_hz: tuple):
@@ -273,7 +304,7 @@ class ResonanceEstimator:
     """
 
     def __init__(self, sample_period_s: float = 1e-3, decimation: int = 10,
-                 window_s: float = 5.0, segment_s: float = 2.0,
+                 window_s: float = 4.0, segment_s: float = 2.0,
                  band_hz: tuple = (4.0, 20.0), max_span_s: float = 20.0):
         self.sample_period_s = _finite('sample_period_s [s]', sample_period_s, 0.0, 1.0,
                                        open_low=True)
@@ -289,93 +320,117 @@ class ResonanceEstimator:
                              f'got {band_hz!r}')
         size = int(math.ceil(max(max_span_s, self.window_s) * self.fs_hz)) + 1
         self._values = np.zeros(size)
-        self._times = np.full(size, -np.inf)
         self._gains = np.zeros(size)
-        self._count = 0  # decimated samples written
-        self._pending = np.zeros((0,))
-        self._last = 0.0
-        self._last_t = -math.inf
+        self._bins = np.full(size, -1, dtype=np.int64)  # which bin each slot holds
+        self.min_coverage = 0.5
+        self.reset()
 
     def reset(self) -> None:
-        """Forget every sample (time jumped back, a new coil)."""
-        self._times[:] = -np.inf
-        self._count = 0
-        self._pending = np.zeros((0,))
+        """Forget every sample (time jumped back, a stall, a new coil)."""
+        self._bins[:] = -1
+        self._first_bin = None  # first bin since the reset
+        self._last_bin = None  # newest closed bin
+        self._open = None  # [bin, sum, count, k] of the bin still filling
         self._last_t = -math.inf
 
-    def add(self, w_m, t_end_s: float, k_ppf: float) -> None:
+    def add(self, w_m, t_s, k_ppf: float) -> None:
+        """Add samples w [m] (n x channels) taken at times t [s] (an array of n stamps,
+        or the time of the last sample when they are contiguous)."""
         w = np.asarray(w_m, dtype=float)
         if w.ndim == 1:
             w = w[:, None]
-        t_end_s = float(t_end_s)
-        if t_end_s < self._last_t:
-            self.reset()
-        self._last_t = t_end_s
+        n = w.shape[0]
+        t = np.asarray(t_s, dtype=float)
+        if t.ndim == 0:
+            t = float(t) - self.sample_period_s * np.arange(n - 1, -1, -1)
+        if n == 0:
+            return
+        if t[0] < self._last_t - 1e-12 or np.any(np.diff(t) < 0):
+            self.reset()  # time went back: nothing before it describes the strip now
+            keep = t >= t[-1] - 1e-12 if np.any(np.diff(t) < 0) else np.ones(n, bool)
+            w, t = w[keep], t[keep]
+        self._last_t = float(t[-1])
         valid = np.isfinite(w)
         counts = valid.sum(axis=1)
-        mean = np.where(counts > 0, np.where(valid, w, 0.0).sum(axis=1)
-                        / np.maximum(counts, 1), np.nan)
-        if np.isnan(mean).any():  # hold the last good value over samples with no channel
-            good = np.flatnonzero(~np.isnan(mean))
-            if good.size == 0:
-                mean[:] = self._last
-            else:
-                idx = np.maximum.accumulate(np.where(~np.isnan(mean),
-                                                     np.arange(mean.size), -1))
-                mean = np.where(idx >= 0, mean[np.maximum(idx, 0)], self._last)
-        self._last = float(mean[-1])
-        data = np.concatenate([self._pending, mean])
-        n_out = data.size // self.decimation
-        self._pending = data[n_out * self.decimation:]
-        if n_out == 0:
+        good = counts > 0  # a sample with no channel is a missing sample
+        mean = np.where(valid, w, 0.0).sum(axis=1)[good] / counts[good]
+        if mean.size == 0:
             return
-        out = data[:n_out * self.decimation].reshape(n_out, self.decimation).mean(axis=1)
-        dt = self.sample_period_s * self.decimation
-        times = t_end_s - (self._pending.size * self.sample_period_s) \
-            - dt * np.arange(n_out - 1, -1, -1)
-        size = self._values.size
-        idx = (self._count + np.arange(n_out)) % size
-        self._values[idx] = out
-        self._times[idx] = times
-        self._gains[idx] = float(k_ppf)
-        self._count += n_out
+        dt = 1.0 / self.fs_hz
+        bins = np.floor(t[good] / dt + 1e-6).astype(np.int64)
+        ub, inverse = np.unique(bins, return_inverse=True)
+        sums = np.bincount(inverse, weights=mean)
+        cnts = np.bincount(inverse).astype(float)
+        if self._open is not None:
+            if ub[0] == self._open[0]:
+                sums[0] += self._open[1]
+                cnts[0] += self._open[2]
+            else:
+                self._close(self._open[0], self._open[1] / self._open[2], self._open[3])
+        for b, value in zip(ub[:-1], sums[:-1] / cnts[:-1]):
+            self._close(int(b), float(value), k_ppf)
+        self._open = [int(ub[-1]), float(sums[-1]), float(cnts[-1]), float(k_ppf)]
+
+    def _close(self, b: int, value: float, k_ppf: float) -> None:
+        """Store a finished bin (a bin without samples stays empty: see :meth:`window`)."""
+        if self._last_bin is not None and b <= self._last_bin:
+            return
+        slot = b % self._values.size
+        self._values[slot] = value
+        self._gains[slot] = k_ppf
+        self._bins[slot] = b
+        self._last_bin = b
+        if self._first_bin is None:
+            self._first_bin = b
+
+    def _first_after(self, since_s: float) -> int | None:
+        """First bin starting at or after since_s, or None without data."""
+        if self._last_bin is None:
+            return None
+        since_bin = math.ceil(since_s * self.fs_hz - 1e-6) if math.isfinite(since_s) \
+            else self._first_bin
+        oldest = self._last_bin - self._values.size + 1
+        return max(since_bin, self._first_bin, oldest)
 
     def span_since(self, since_s: float) -> float:
-        """Seconds of data held after since_s."""
-        times = self._times[np.isfinite(self._times)]
-        if times.size == 0:
+        """Seconds of time covered after since_s (bins lost in transport included)."""
+        first = self._first_after(since_s)
+        if first is None:
             return 0.0
-        newer = times[times > since_s]
-        return float(newer.size / self.fs_hz)
+        return max(self._last_bin - first + 1, 0) / self.fs_hz
 
     def window(self, since_s: float = -math.inf):
-        """(the newest ``window_s`` of decimated data after since_s, mean K_PPF over it)
-        as a copy (a worker thread may fit it), or None when there is less."""
-        size = self._values.size
-        n = min(self._count, size)
-        if n == 0:
-            return None
-        order = (self._count - n + np.arange(n)) % size
-        times, values, gains = self._times[order], self._values[order], self._gains[order]
-        keep = times > since_s
+        """(times [s], values [m], mean K_PPF [N/m]) of the newest ``window_s`` after
+        since_s, the bins that received samples only, as copies (a worker thread may fit
+        them); None when less time is covered or fewer than ``min_coverage`` of its
+        bins have data."""
+        first = self._first_after(since_s)
         need = int(round(self.window_s * self.fs_hz))
-        if np.count_nonzero(keep) < need:
+        if first is None or self._last_bin - first + 1 < need:
             return None
-        return values[keep][-need:].copy(), float(gains[keep][-need:].mean())
+        bins = np.arange(self._last_bin - need + 1, self._last_bin + 1)
+        slots = bins % self._values.size
+        present = self._bins[slots] == bins
+        if np.count_nonzero(present) < self.min_coverage * need:
+            return None
+        slots = slots[present]
+        times = (bins[present] + 0.5) / self.fs_hz
+        return times, self._values[slots].copy(), float(self._gains[slots].mean())
 
     def fit(self, data) -> Estimate | None:
         """Estimate from :meth:`window`'s data (pure: safe in a worker thread)."""
         if data is None:
             return None
-        x, k_mean = data
+        t, x, k_mean = data
         x = x - x.mean()
-        x, lines = remove_lines(x, self.fs_hz, self.band_hz)
-        freqs, power = welch_spectrum(x, self.fs_hz, int(round(self.segment_s * self.fs_hz)))
+        x, lines = remove_lines(x, self.fs_hz, self.band_hz, times_s=t)
+        freqs, power = welch_spectrum(x, self.fs_hz, int(round(self.segment_s * self.fs_hz)),
+                                      band_hz=self.band_hz, times_s=t)
         fit = fit_resonance(freqs, power, self.band_hz)
         if fit is None:
             return None
         return Estimate(frequency_hz=fit[0], damping=fit[1], prominence=fit[2],
-                        span_s=x.size / self.fs_hz, k_ppf_mean=k_mean, lines_hz=tuple(lines),
+                        span_s=self.window_s, k_ppf_mean=k_mean, lines_hz=tuple(lines),
                         residual=fit[3])
 
     def estimate(self, since_s: float = -math.inf) -> Estimate | None:
@@ -384,6 +439,11 @@ class ResonanceEstimator:
 
 
 # --- the cross-check ---------------------------------------------------------------------
+
+MIN_RESONANCE_DAMPING = 0.015
+"""A fitted peak narrower than this damping is a spectral line the line removal missed
+(the closed loop's first resonance is damped 3-10 % on this line; the strip alone,
+Rayleigh beta = 0.001 s, 2.3 % at 7.3 Hz): no verdict from it."""
 
 @dataclass(frozen=True)
 class TensionCheckSettings:
@@ -407,7 +467,7 @@ class TensionCheckSettings:
     """
 
     enabled: bool = True
-    window_s: float = 5.0
+    window_s: float = 4.0
     segment_s: float = 2.0
     tolerance: float = 0.10
     min_prominence: float = 8.0
@@ -470,7 +530,7 @@ class TensionCheck:
       (the gain falls to that limit).  The gain never rises on a disagreement.
     """
 
-    def __init__(self, predictor: ResonancePredictor,
+    def __init__(self, predictor: ResonancePredictor | None,
                  settings: TensionCheckSettings | None = None,
                  sample_period_s: float = 1e-3, tension_range_n: tuple = (
                      kgf_to_n(400.0), kgf_to_n(2000.0))):
@@ -489,32 +549,41 @@ class TensionCheck:
         self.last_verdict: Verdict | None = None
         self._last_eval_s = -math.inf
         self._disagree_since: float | None = None
+        self._k_data = math.nan  # K_PPF of the data held
         self._buffer = np.zeros((0, 0))
+        self._times = np.zeros(0)
         self._filled = 0
-        self._buffer_t = -math.inf
 
     # --- cheap, per message -------------------------------------------------------------
-    def add_gaps(self, w_m, t_end_s: float, k_ppf: float) -> None:
-        """A block of displacements w [m] (n x channels) ending at t_end [s], K_PPF [N/m]."""
-        if t_end_s < self.estimator._last_t:
-            self.since_s = -math.inf
-        self.estimator.add(w_m, t_end_s, k_ppf)
+    def add_gaps(self, w_m, t_s, k_ppf: float) -> None:
+        """A block of displacements w [m] (n x channels) at times t [s] (n stamps, or the
+        last one of contiguous samples), controlled with K_PPF [N/m].  A change of K_PPF
+        by more than 1 % restarts the data: the loop, and with it the resonance and the
+        response to the roll eccentricity, is another one (a ramp pends the check)."""
+        k_ppf = float(k_ppf)
+        if not math.isfinite(self._k_data) or \
+                abs(k_ppf - self._k_data) > 0.01 * max(abs(self._k_data), 1.0):
+            first = float(np.min(t_s)) if np.ndim(t_s) else float(t_s) - \
+                self.estimator.sample_period_s * (np.shape(w_m)[0] - 1)
+            self.since_s = max(self.since_s, first)
+            self._last_eval_s = -math.inf
+            self._k_data = k_ppf
+        self.estimator.add(w_m, t_s, k_ppf)
 
     def add_sample(self, w_m, t_s: float, k_ppf: float, block: int = 100) -> None:
         """One sample of displacements w [m] per channel at t [s] (a 1 kHz callback): kept
-        in a block buffer, handed to the estimator every ``block`` samples (no per-sample
-        numpy work beyond one row copy)."""
+        in a block buffer, handed to the estimator every ``block`` samples with the
+        stamps (a lost sample does not shift the others in time)."""
         w = np.asarray(w_m, dtype=float)
         if self._buffer.shape != (block, w.size):
             self._buffer = np.zeros((block, w.size))
+            self._times = np.zeros(block)
             self._filled = 0
-        if self._filled and t_s < self._buffer_t:
-            self._filled = 0  # time went back: the block is stale
         self._buffer[self._filled] = w
-        self._buffer_t = float(t_s)
+        self._times[self._filled] = t_s
         self._filled += 1
         if self._filled == block:
-            self.add_gaps(self._buffer, t_s, k_ppf)
+            self.add_gaps(self._buffer, self._times, k_ppf)
             self._filled = 0
 
     def note_reading(self, tension_n: float, t_s: float) -> bool:
@@ -573,14 +642,14 @@ class TensionCheck:
         if not s.enabled:
             return Verdict('off', t_s, reported_n, 'tension cross-check off')
         est = self.estimator.fit(data)
-        if est is None:
+        if est is None or self.predictor is None:
             return self.pending(reported_n, t_s, tension_in_use_n)
         k = est.k_ppf_mean
         ctrl = ControlSettings(k, controls.filter_frequency_hz, controls.filter_damping,
                                controls.k_int)
         f_est = est.frequency_hz
         margin_hz = 0.5
-        if est.prominence < s.min_prominence or not \
+        if est.prominence < s.min_prominence or est.damping < MIN_RESONANCE_DAMPING or not \
                 s.band_hz[0] + margin_hz <= f_est <= s.band_hz[1] - margin_hz:
             return Verdict(
                 'unseen', t_s, reported_n,
@@ -628,11 +697,12 @@ class TensionCheck:
 
     def _invert(self, f_hz: float, ctrl: ControlSettings, k_neg: float) -> float:
         """Tension [N] in the configured range whose predicted resonance is f [Hz]:
-        interpolated on the model's curve at 17 tensions (geometric steps of 10 % on
-        400-2000 kgf; the curve is monotone and smooth, f ~ T^0.4); the range ends
-        when f is outside it."""
+        interpolated on the model's curve at 9 tensions (geometric steps of 18 % on
+        400-1500 kgf; the curve is monotone and smooth, f ~ T^0.37: linear
+        interpolation errs by less than 0.1 % of f); the range ends when f is outside
+        it."""
         lo, hi = self.tension_range_n
-        grid = np.geomspace(lo, hi, 17)
+        grid = np.geomspace(lo, hi, 9)
         curve = self.predictor.curve(grid, ctrl, k_neg)
         ok = np.isfinite(curve)
         if np.count_nonzero(ok) < 2:
@@ -651,3 +721,124 @@ def apply_verdict(schedule, verdict: Verdict) -> tuple[str, float]:
         return schedule.set_ceiling(verdict.ceiling_n, verdict.message)
     schedule.hold_rises(verdict.message)
     return 'hold', math.nan
+
+
+class TensionSupervisor:
+    """The cross-check as the gain scheduler runs it (ROS-free: time comes in as numbers
+    and the heavy work is handed out as functions for a worker thread).
+
+    Per gap sample :meth:`on_gap`; per valid reading :meth:`on_reading` (a change holds
+    the schedule's rises until the next verdict); periodically :meth:`job` (a function
+    computing the next verdict, or None: not due, no model yet, controls unknown) and,
+    with its result, :meth:`on_result` (applies it to the schedule; ('fall', T) when the
+    gain must fall to the limit of T).  :meth:`problem` is the WARN text, '' when none;
+    :meth:`status` the values for /strip/schedule.
+    """
+
+    def __init__(self, settings: TensionCheckSettings | None = None,
+                 sample_period_s: float = 1e-3, tension_range_n: tuple = (
+                     kgf_to_n(400.0), kgf_to_n(2000.0))):
+        self.settings = settings or TensionCheckSettings()
+        self.check = TensionCheck(None, self.settings, sample_period_s, tension_range_n)
+        self.controls: ControlSettings | None = None
+        self.k_neg = 0.0
+        self.verdict: Verdict | None = None
+        self.reported = False
+
+    @staticmethod
+    def build_predictor(params) -> ResonancePredictor:
+        """The model for a coil (0.5-6 s: run it in a worker)."""
+        from .fem import build_fe_model
+        return ResonancePredictor(build_fe_model(params))
+
+    def set_predictor(self, predictor: ResonancePredictor, t_s: float) -> None:
+        self.check.predictor = predictor
+        self.check.restart(t_s)
+
+    def set_settings(self, settings: TensionCheckSettings) -> None:
+        """New rules (tolerance, prominence, report delay, on/off); window and segment
+        stay as built."""
+        self.settings = settings
+        self.check.settings = settings
+        if not settings.enabled:
+            self.verdict = None
+
+    def set_controls(self, controls: ControlSettings, t_s: float) -> None:
+        """The controllers' filter and integral gain; a new filter restarts the data."""
+        old = self.controls
+        self.controls = controls
+        if old is not None and (old.filter_frequency_hz, old.filter_damping) != \
+                (controls.filter_frequency_hz, controls.filter_damping):
+            self.check.restart(t_s)
+
+    @property
+    def enabled(self) -> bool:
+        return self.settings.enabled
+
+    def on_gap(self, w_m, t_s: float, k_ppf: float) -> None:
+        if self.settings.enabled:
+            self.check.add_sample(w_m, t_s, k_ppf)
+
+    def on_reading(self, tension_n: float, t_s: float, schedule) -> None:
+        if self.settings.enabled and self.check.note_reading(tension_n, t_s):
+            schedule.hold_rises('tension cross-check pending: the reading changed')
+
+    def waiting_for(self) -> str:
+        """Why no verdict can be computed now ('' when one can)."""
+        if self.check.predictor is None:
+            return 'the strip model for the tension cross-check is being built'
+        if self.controls is None:
+            return "the controllers' filter settings are not known yet"
+        return ''
+
+    def job(self, t_s: float, schedule):
+        """A function computing the verdict due at t [s] (None when none is due)."""
+        if not self.settings.enabled or self.waiting_for() or not self.check.due(t_s):
+            return None
+        data = self.check.snapshot(t_s)
+        reported, in_use = schedule.tension_n, schedule.limit.tension_n
+        if not math.isfinite(reported):
+            return None
+        controls, k_neg, check = self.controls, self.k_neg, self.check
+        return lambda: check.decide(data, reported, controls, in_use, t_s, k_neg)
+
+    def on_result(self, verdict: Verdict, schedule) -> tuple[str, float]:
+        moved = abs(verdict.reported_n - schedule.tension_n) > \
+            self.settings.change_fraction * verdict.reported_n
+        if verdict.state == 'agree' and moved:
+            # the reading changed while the verdict was computed: it says nothing now
+            return 'hold', math.nan
+        self.verdict = self.check.finish(verdict)
+        self.reported = self.check.reportable(verdict)
+        return apply_verdict(schedule, verdict)
+
+    def problem(self, schedule) -> str:
+        """WARN text: a lasting disagreement, or a rise waiting for a resonance to show."""
+        v = self.verdict
+        if not self.settings.enabled or v is None:
+            return ''
+        if v.state == 'disagree' and self.reported:
+            return v.message
+        waiting = math.isfinite(schedule.tension_n) and schedule.tension_n >= \
+            schedule.limit.tension_n + max(schedule.settings.rise_deadband_n, 1.0)
+        if v.state == 'unseen' and waiting:
+            return v.message
+        return ''
+
+    def status(self) -> dict:
+        v = self.verdict
+        if not self.settings.enabled:
+            return {'tension_check': 'off'}
+        if v is None:
+            return {'tension_check': 'pending', 'tension_check_message':
+                    self.waiting_for() or 'no verdict yet'}
+        return {'tension_check': v.state, 'tension_check_message': v.message,
+                'resonance_hz': round(v.frequency_hz, 3),
+                'resonance_predicted_hz': round(v.predicted_hz, 3),
+                'resonance_tolerance_hz': round(v.tolerance_hz, 3),
+                'tension_shown_n': round(v.tension_shown_n, 1),
+                'tension_ceiling_n': 'none' if v.ceiling_n is None else round(v.ceiling_n, 1),
+                'tension_check_time_s': round(v.time_s, 3),
+                'tension_check_data_since_s': round(self.check.since_s, 3),
+                'tension_check_k_ppf': round(v.k_ppf, 1),
+                'tension_check_compute_s': round(v.compute_s, 4)}
