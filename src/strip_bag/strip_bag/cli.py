@@ -1,7 +1,8 @@
-"""`strip-bag`: record, play, info, analyze, identify and recover strip stabilizer sessions.
+"""`strip-bag`: record, play, info, analyze, identify and recover strip stabilizer sessions;
+serve the live line or a recording to Foxglove.
 
 User errors print one line `strip-bag: error: ...` and exit 2; rclpy is imported only by
-`record` and `play`.
+`record`, `play` and `live`.
 """
 
 import argparse
@@ -77,6 +78,9 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument('--roll-hz', type=_positive(float), metavar='HZ',
                        help='roll-tone frequency to fit out (default: the plant parameter '
                        'in the recording)')
+
+    from strip_bag.serve_cli import add_server_parsers
+    add_server_parsers(sub, _positive)
 
     recv = sub.add_parser('recover', help='rebuild a complete, indexed copy of a damaged bag')
     recv.add_argument('bag', metavar='BAG')
@@ -161,16 +165,28 @@ def cmd_recover(args) -> int:
     return 0 if report.ok else 1
 
 
+def cmd_live(args) -> int:
+    from strip_bag.serve_cli import cmd_live
+    return cmd_live(args)
+
+
+def cmd_serve(args) -> int:
+    from strip_bag.serve_cli import cmd_serve
+    return cmd_serve(args)
+
+
 COMMANDS = {'record': cmd_record, 'play': cmd_play, 'info': cmd_info,
-            'analyze': cmd_analyze, 'identify': cmd_identify, 'recover': cmd_recover}
+            'analyze': cmd_analyze, 'identify': cmd_identify, 'recover': cmd_recover,
+            'live': cmd_live, 'serve': cmd_serve}
 
 
 def main(argv=None) -> int:
     from strip_bag.bagreader import BagError
+    from strip_bag.foxglove_server import ServerConfigError
     args = build_parser().parse_args(argv)
     try:
         return COMMANDS[args.command](args)
-    except (UsageError, BagError) as exc:
+    except (UsageError, BagError, ServerConfigError) as exc:
         print(f'strip-bag: error: {exc}', file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -22,6 +22,7 @@ import sys
 import time
 from pathlib import Path
 
+from . import live_view
 from .config import ConfigError, default_scenario_path, load_config, node_specs, params_file_text
 from .process import Child, ProcessManager
 from .scenario import ScenarioError, load_scenario
@@ -57,6 +58,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument('--no-record', action='store_true', help='do not start the recorder')
     run.add_argument('--bag-dir', help='parent folder of the bags (default: line.bag_dir)')
     run.add_argument('--quiet', action='store_true', help='no live status line')
+    live_view.add_options(run)
     show = sub.add_parser('show-config', help='print the generated ROS parameter file')
     common(show)
     chk = sub.add_parser('check-scenario', help='validate a scenario file')
@@ -147,6 +149,10 @@ def run(cfg, clock, scenario, scenario_path, specs, args) -> int:
                         log_dir / 'strip_bag_record.log', env=env,
                         ready_line='strip-bag: recording to')
             pm.start(rec, ready_timeout_s=line.get('startup_timeout_s', 60.0))
+        live_argv = live_view.command(line, args, str(recorder_exe))
+        if live_argv is not None and recorder_exe.exists():
+            pm.start(Child(live_view.NAME, live_argv, log_dir / f'{live_view.NAME}.log',
+                           env=env))
         for s in specs:
             argv = [str(_bin_dir() / s.executable), '--ros-args', '--params-file',
                     str(params_path), '-r', f'__node:={s.name}']
@@ -174,6 +180,11 @@ def run(cfg, clock, scenario, scenario_path, specs, args) -> int:
                 if dead_reported:
                     code = EXIT_NODE_DIED
                 break
+            for c in pm.exited():
+                if c.name == live_view.NAME:  # optional: the line runs on without it
+                    c.expected_exit = True
+                    _say(f'warning: the Foxglove server stopped (code {c.poll()}); the line '
+                         'runs on without it' + ''.join(f'\n    | {t}' for t in c.tail(2)))
             died = [c for c in pm.exited() if c.name not in dead_reported]
             for c in died:
                 dead_reported.add(c.name)
@@ -199,7 +210,8 @@ def run(cfg, clock, scenario, scenario_path, specs, args) -> int:
         signal.signal(signal.SIGINT, old_int)
         signal.signal(signal.SIGTERM, old_term)
     bad = {n: c for n, c in codes.items()
-           if c not in (0, -signal.SIGINT, 130) and n not in dead_reported}
+           if c not in (0, -signal.SIGINT, 130) and n not in dead_reported
+           and n != live_view.NAME}
     if code == EXIT_OK and bad:
         for n, c in bad.items():
             _say(f'error: node {n} stopped with code {c} (see {log_dir / (n + ".log")})')

@@ -44,6 +44,14 @@ LINE_KEYS = {
     'on_node_exit': (str, ON_EXIT),
     'channels': (list, None),
     'fifo_priority': (int, None),
+    'foxglove': (bool, None),
+    'foxglove_host': (str, None),
+    'foxglove_port': (int, None),
+    'foxglove_allow_remote': (bool, None),
+    'foxglove_max_rate_hz': (float, (0.0, 1e6)),
+    'foxglove_parameters': (bool, None),
+    'foxglove_tls_cert': (str, None),
+    'foxglove_tls_key': (str, None),
 }
 
 

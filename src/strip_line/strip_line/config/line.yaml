@@ -16,6 +16,14 @@ line:
                            # where permitted (else normal scheduling and a warning);
                            # 0 = never.  Lockstep does not use it.  See
                            # bench/bench_graph.py and bench/bench_clock_modes.py
+  foxglove: true           # Foxglove WebSocket server `strip-bag live` (docs/live.md)
+  foxglove_host: 127.0.0.1 # another address also needs foxglove_allow_remote: true
+  foxglove_port: 8765
+  foxglove_allow_remote: false
+  foxglove_max_rate_hz: 0.0  # per topic to the clients; 0 = every message (1 kHz)
+  foxglove_parameters: false # clients may set parameters and call services
+  foxglove_tls_cert: ''    # PEM certificate and PKCS#8 key: wss:// only
+  foxglove_tls_key: ''
 
 parameters:
   strip_sim:               # docs/plant.md
