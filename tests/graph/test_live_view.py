@@ -1,4 +1,5 @@
-"""The live view on a running line: the Foxglove server `strip-line run` starts.
+"""The live view on a running line: the Foxglove server `strip-line run` starts, and
+`strip-line param` / `strip-line echo`.
 
 One lockstep line (module fixture, started by `strip-line run` as a user would) carries
 three Foxglove clients from start to end: one subscribed to every topic at full rate,
@@ -185,6 +186,56 @@ def _node_reason(env, node, name, value):
         rclpy.try_shutdown(context=ctx)
 
 
+def test_param_set_out_of_range_is_refused_with_the_nodes_reason(line):
+    env = line['env']
+
+    def tool(*args):
+        return subprocess.run([STRIP_LINE, 'param', *args], env=env, capture_output=True,
+                              text=True, timeout=60)
+    listed = tool('list', '/strip_ppf_controller')
+    assert listed.returncode == 0, listed.stderr
+    assert '  filter_damping' in listed.stdout.splitlines()
+    before = tool('get', '/strip_ppf_controller', 'filter_damping')
+    assert before.returncode == 0 and before.stdout.startswith('Double value is: '), before
+    refused = tool('set', '/strip_ppf_controller', 'filter_damping', '-3')
+    assert refused.returncode == 1, refused
+    direct = _node_reason(env, '/strip_ppf_controller', 'filter_damping', -3.0)
+    assert not direct.successful
+    assert refused.stdout.strip() == f'Setting parameter failed: {direct.reason}'
+    after = tool('get', '/strip_ppf_controller', 'filter_damping')
+    assert after.stdout == before.stdout
+    unknown = tool('get', '/no_such_node', 'x', '--timeout', '1')
+    assert unknown.returncode == 2 and 'not found' in unknown.stderr
+
+
+def test_echo_gaps_at_10_hz_prints_about_ten_decoded_messages_a_second(line):
+    proc = subprocess.Popen([STRIP_LINE, 'echo', '/strip/gaps', '--rate', '10', '--count',
+                             '25'], env=line['env'], stdout=subprocess.PIPE, text=True)
+    arrivals, block, blocks = [], [], []
+    try:
+        for text in proc.stdout:
+            if text.strip() == '---':
+                arrivals.append(time.monotonic())
+                blocks.append(yaml.safe_load(''.join(block)))
+                block = []
+            else:
+                block.append(text)
+        assert proc.wait(timeout=60) == 0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert len(blocks) == 25
+    rate = (len(arrivals) - 1) / (arrivals[-1] - arrivals[0])
+    assert 7.0 < rate <= 10.5, f'{rate:.2f} messages/s'
+    for msg in blocks:
+        assert msg['name'] == [f'gap_{i}' for i in range(1, 6)]
+        assert all(abs(p - 0.015) < 0.005 for p in msg['position'])
+        assert set(msg['header']['stamp']) == {'sec', 'nanosec'}
+    stamps = [b['header']['stamp']['sec'] + b['header']['stamp']['nanosec'] * 1e-9
+              for b in blocks]
+    assert all(b >= a for a, b in zip(stamps, stamps[1:])), stamps
+
+
 def test_parameters_and_services_through_the_protocol_when_switched_on(line):
     """A second server with --parameters on the same line: get and set through the
     protocol (a refusal comes back as an error status with the node's reason and changes
@@ -331,6 +382,23 @@ def test_every_received_message_equals_the_recorded_one_with_its_stamp(line):
     assert compared >= 0.5 * (compared + missed)
     # the client subscribed before the plant started: it got the gap stream at full rate
     assert n_gaps >= 0.9 * n_recorded
+
+
+def test_layout_gain_script_reads_keys_the_schedule_carries(line):
+    """The Foxglove layout's gain script (docs/foxglove/strip-line.json) reads keys that
+    /strip/schedule really has, with numeric values."""
+    from test_foxglove_layout import gain_script_keys
+    full = line['full']
+    c = next(c for c in full.channels.values() if c['topic'] == '/strip/schedule')
+    store = typestore_for(c['schemaName'], c['schema'])
+    received = full.by_topic('/strip/schedule')
+    assert received
+    msg = store.deserialize_cdr(received[-1][1], c['schemaName'])
+    values = {kv.key: kv.value for kv in msg.values}
+    for key in gain_script_keys():
+        assert key in values, f'{key} not in /strip/schedule: {sorted(values)}'
+        float(values[key])
+    assert float(values['k_applied']) < float(values['k_crit_true'])
 
 
 def _steady_rms(bag_parent: Path) -> np.ndarray:

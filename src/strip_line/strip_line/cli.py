@@ -3,6 +3,8 @@
     strip-line run [--config FILE] [--scenario FILE] [--no-record] [--lockstep|--realtime]
     strip-line show-config [--config FILE] [--scenario FILE] [--lockstep|--realtime]
     strip-line check-scenario FILE
+    strip-line param list|get|set|dump NODE [NAME [VALUE]]    (strip_line/ros_tools.py)
+    strip-line echo TOPIC [--rate HZ] [--count N] [--once]
 
 Every node is its own process (``.venv/bin/<executable> --ros-args --params-file
 <generated yaml> -r __node:=<name>``) in its own process group.  The run ends when the
@@ -22,7 +24,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import live_view
+from . import live_view, ros_tools
 from .config import ConfigError, default_scenario_path, load_config, node_specs, params_file_text
 from .process import Child, ProcessManager
 from .scenario import ScenarioError, load_scenario
@@ -63,11 +65,14 @@ def _parser() -> argparse.ArgumentParser:
     common(show)
     chk = sub.add_parser('check-scenario', help='validate a scenario file')
     chk.add_argument('file')
+    ros_tools.add_parsers(sub)
     return ap
 
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    if args.command in ('param', 'echo'):
+        return ros_tools.main(args)
     try:
         if args.command == 'check-scenario':
             sc = load_scenario(args.file)
