@@ -37,7 +37,7 @@ from strip_bag.record import ALWAYS, known_topics, message_class, subscription_q
 
 NODE_NAME = 'strip_foxglove_bridge'
 SERVICE_TYPES = ('std_srvs/srv/Trigger', 'std_srvs/srv/SetBool')
-CALL_TIMEOUT_S = 3.0
+CALL_TIMEOUT_S = 10.0
 
 
 class _Listener(ServerListener):
@@ -213,7 +213,8 @@ class RosParameters:
 
     def _read(self, fqn: str, names=None) -> dict:
         client = self._client(fqn)
-        if not client.services_are_ready():
+        if not client.wait_for_services(timeout_sec=CALL_TIMEOUT_S):
+            self.node.get_logger().warning(f'{fqn}: no parameter services')
             return {}
         if names is None:
             names = list(_wait(client.list_parameters(), f'list {fqn}').result.names)
