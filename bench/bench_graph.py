@@ -50,9 +50,13 @@ def cpu_jiffies() -> list[int]:
     return [int(v) for v in Path('/proc/stat').read_text().split('\n', 1)[0].split()[1:9]]
 
 
-def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path) -> dict:
+def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
+              extras: tuple = ()) -> dict:
     """One run; sched: 'normal', or 'fifo' as strip-line's real time with its default
-    line.fifo_priority 50: plant and controller under SCHED_FIFO 50."""
+    line.fifo_priority 50: plant and controller under SCHED_FIFO 50.  extras: 'status'
+    adds strip_status (line status, diagnostics aggregation); 'notrend' runs the
+    controller without its /strip/gap_trend blocks (the cost of the line status on the
+    loop is the difference)."""
     from strip_line.config import nest
     from strip_line.process import Child, ProcessManager
     domain = random.SystemRandom().randint(1, 100)
@@ -69,6 +73,10 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path) ->
                                               'tension_min_n': 400 * KGF,
                                               'tension_max_n': 1500 * KGF}),
     }
+    if 'notrend' in extras:  # the controller without its trend blocks (baseline)
+        nodes['strip_ppf_controller'][1]['trend_block_samples'] = 0
+    if 'status' in extras:
+        nodes['strip_status'] = ('strip_status', {'use_sim_time': True})
     params = tmp / 'params.yaml'
     params.write_text(yaml.safe_dump({f'/{n}': {'ros__parameters': nest(p)}
                                       for n, (_, p) in nodes.items()}))
@@ -134,7 +142,8 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path) ->
     p99 = [float(s['latency_p99_us']) for s in window]
     mx = [float(s['latency_max_us']) for s in window]
     return {
-        'mode': mode, 'sched': sched, 'record': record, 'wall_s': round(wall, 2),
+        'mode': mode, 'sched': sched, 'extras': list(extras), 'record': record,
+        'wall_s': round(wall, 2),
         'sim_s_per_wall_s': round((sim1 - sim0) / wall, 3),
         'loop_rate_hz': round(samples / wall, 1) if samples else None,
         'loops_closed_pct': round(100 * closed / samples, 2) if samples else None,
@@ -172,15 +181,22 @@ def main() -> int:
     ap.add_argument('--seconds', type=float, default=20.0, help='measured wall s per run')
     ap.add_argument('--no-fifo', action='store_true')
     ap.add_argument('--variants', default='all',
-                    help="comma list of mode:sched, e.g. 'realtime:normal,realtime:fifo'")
+                    help="comma list of mode:sched[:extra+extra], e.g. "
+                         "'realtime:normal:notrend,realtime:normal:status'; extras: status, "
+                         "notrend")
     args = ap.parse_args()
     fifo_ok = not args.no_fifo and shutil.which('chrt') is not None and subprocess.run(
         ['chrt', '-f', '50', 'true'], capture_output=True).returncode == 0
     if args.variants == 'all':
-        variants = [('realtime', 'normal')] + [('realtime', 'fifo')] * fifo_ok + \
-            [('lockstep', 'normal')]  # strip-line runs lockstep without SCHED_FIFO
+        variants = [('realtime', 'normal', ()), ('realtime', 'normal', ('notrend',)),
+                    ('realtime', 'normal', ('status',))] + \
+            [('realtime', 'fifo', ())] * fifo_ok + \
+            [('lockstep', 'normal', ())]  # strip-line runs lockstep without SCHED_FIFO
     else:
-        variants = [tuple(v.split(':')) for v in args.variants.split(',')]
+        variants = []
+        for v in args.variants.split(','):
+            mode, sched, *rest = v.split(':')
+            variants.append((mode, sched, tuple(rest[0].split('+')) if rest else ()))
     result = {'machine': {'cpus': os.cpu_count(), 'platform': platform.platform(),
                           'processor': platform.processor() or platform.machine(),
                           'load_avg_at_start': os.getloadavg(),
@@ -190,12 +206,12 @@ def main() -> int:
               'sample_rate_hz': 1000}
     runs = {v: [] for v in variants}
     for _ in range(args.runs):  # interleaved, so that every variant sees the same machine
-        for mode, sched in variants:
+        for mode, sched, extras in variants:
             with tempfile.TemporaryDirectory() as tmp:
-                runs[(mode, sched)].append(run_graph(mode, args.seconds, sched, True,
-                                                     Path(tmp)))
-    for (mode, sched), rs in runs.items():
-        result[f'{mode}_{sched}_recording'] = median_of(rs)
+                runs[(mode, sched, extras)].append(run_graph(mode, args.seconds, sched, True,
+                                                             Path(tmp), extras))
+    for (mode, sched, extras), rs in runs.items():
+        result[f'{mode}_{sched}_recording' + ''.join(f'_{e}' for e in extras)] = median_of(rs)
     result['machine']['load_avg_at_end'] = os.getloadavg()
     print(json.dumps(result, indent=1))
     return 0

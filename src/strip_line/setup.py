@@ -24,6 +24,7 @@ setup(
         'console_scripts': [
             'strip-line = strip_line.cli:main',
             'strip_scenario = strip_line.scenario_node:main',
+            'strip_status = strip_line.status_node:main',
         ],
     },
 )

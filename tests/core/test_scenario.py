@@ -98,8 +98,9 @@ def test_config_merges_over_the_default_and_generates_one_params_file(tmp_path):
     specs = node_specs(cfg, 'realtime', '/x/s.yaml')
     names = [s.name for s in specs]
     assert names == ['strip_sim', 'strip_ppf_controller_1', 'strip_ppf_controller_3',
-                     'gain_scheduler', 'strip_scenario']
+                     'gain_scheduler', 'strip_status', 'strip_scenario']
     doc = yaml.safe_load(params_file_text(specs))
+    assert doc['/strip_status']['ros__parameters']['channels'] == [1, 3]
     plant = doc['/strip_sim']['ros__parameters']
     assert plant['mode'] == 'realtime' and plant['use_sim_time'] is False
     assert plant['eccentricity'] == {'enabled': True, 'amplitude_n': 2.0, 'frequency_hz': 5.0}

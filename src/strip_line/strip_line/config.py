@@ -30,12 +30,14 @@ import yaml
 CLOCKS = ('lockstep', 'realtime')
 ARRANGEMENTS = ('single', 'per_channel')
 ON_EXIT = ('stop', 'continue')
-NODE_KINDS = ('strip_sim', 'strip_ppf_controller', 'gain_scheduler', 'strip_scenario')
+NODE_KINDS = ('strip_sim', 'strip_ppf_controller', 'gain_scheduler', 'strip_scenario',
+              'strip_status')
 LINE_KEYS = {
     'clock': (str, CLOCKS),
     'controllers': (str, ARRANGEMENTS),
     'record': (bool, None),
     'scheduler': (bool, None),
+    'status': (bool, None),
     'bag_dir': (str, None),
     'log_dir': (str, None),
     'status_period_s': (float, (0.1, 60.0)),
@@ -203,6 +205,12 @@ def node_specs(cfg: dict, clock: str, scenario_file: str) -> list[NodeSpec]:
         sched = dict(params.get('gain_scheduler', {}), use_sim_time=sim_time)
         sched['controller_nodes'] = ['/' + n for n in names]
         specs.append(NodeSpec('gain_scheduler', 'gain_scheduler', 'gain_scheduler', sched))
+    if line.get('status', True):
+        status = dict(params.get('strip_status', {}), use_sim_time=sim_time, channels=channels)
+        for key in ('force_limit_n', 'nominal_gap_m', 'sample_period_s'):
+            if key in ctrl:  # judge force use and position as the controllers do
+                status.setdefault(key, ctrl[key])
+        specs.append(NodeSpec('strip_status', 'strip_status', 'strip_status', status))
     scen = dict(params.get('strip_scenario', {}), use_sim_time=True,
                 scenario_file=str(scenario_file))
     scen['targets.plant'] = '/strip_sim'

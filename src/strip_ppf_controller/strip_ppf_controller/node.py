@@ -10,6 +10,8 @@ from __future__ import annotations
 import math
 import time
 
+import numpy as np
+
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import (
     SetParametersResult,
@@ -18,7 +20,9 @@ from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from strip_model.control import ChannelController, ChannelSettings
+from strip_model.line_status import TrendBuffer
 
 from strip_ros_common.main import run_node
 from strip_ros_common.params import descriptor as _descriptor
@@ -59,6 +63,9 @@ PARAMETERS = {
                              'change (bumpless transfer); 0 = plain switch', (0.0, 1.0),
                              False),
     'diagnostics_period_s': (1.0, 'period of /diagnostics [s]', (0.05, 60.0), True),
+    'trend_block_samples': (100, 'samples per channel in each /strip/gap_trend block (100 at '
+                            '1 kHz = 10 blocks per second of line time); 0 = no trend',
+                            (0, 10000), True),
 }
 # ROS parameter -> ChannelSettings field (per-node values shared by the hosted channels)
 SETTINGS_FIELDS = {'k_ppf': 'k_ppf', 'filter_frequency_hz': 'filter_frequency_hz',
@@ -75,8 +82,9 @@ def stamp_ns(stamp) -> int:
 class ChannelState:
     """Bookkeeping of one hosted channel (counts, fault, last good sample)."""
 
-    def __init__(self, number: int, controller: ChannelController):
+    def __init__(self, number: int, controller: ChannelController, block_samples: int = 100):
         self.number = number
+        self.trend = TrendBuffer(block_samples) if block_samples else None
         self.name = f'actuator_{number}'
         self.gap_name = f'gap_{number}'
         self.controller = controller
@@ -108,8 +116,8 @@ class PpfControllerNode(Node):
             raise ValueError(problem)
         self._values = values
         self._period_s = values['sample_period_s']
-        self.channels = [ChannelState(n, ChannelController(self._settings(values, n)))
-                         for n in numbers]
+        self.channels = [ChannelState(n, ChannelController(self._settings(values, n)),
+                                      values['trend_block_samples']) for n in numbers]
         self._gap_index_cache: tuple = ((), {})
         self._last_stamp_ns: int | None = None
         self._last_answer: JointState | None = None
@@ -124,6 +132,8 @@ class PpfControllerNode(Node):
                                                   qos.control_stream())
         self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
                                                qos.events())
+        self._trend_pub = self.create_publisher(Float64MultiArray, topics.GAP_TREND,
+                                                qos.events(depth=10))
         events = SubscriptionEventCallbacks(deadline=self._on_deadline_missed)
         self._gap_sub = self.create_subscription(JointState, topics.GAPS, self._on_gaps,
                                                  qos.control_stream(), event_callbacks=events)
@@ -227,11 +237,13 @@ class PpfControllerNode(Node):
         nominal = self._values['nominal_gap_m']
         now_wall = time.monotonic()
         efforts = []
+        gaps = []
         recovered = False
         for ch in self.channels:
             ch.counts['samples'] += 1
             i = index.get(ch.gap_name)
             gap = msg.position[i] if i is not None and i < len(msg.position) else math.nan
+            gaps.append(gap)
             if stale:
                 ch.counts['stale_samples'] += 1
                 ch.last_problem = f'stale sample: stamp {age_s * 1e3:.1f} ms from the clock'
@@ -269,6 +281,8 @@ class PpfControllerNode(Node):
                 ch.counts['saturated_samples'] += 1
             efforts.append(force)
         self._last_answer = self._publish_command(msg.header.stamp, efforts)
+        if self._values['trend_block_samples']:
+            self._record_trend(stamp * 1e-9, gaps, efforts)
         if recovered:
             self._publish_diagnostics()
 
@@ -280,12 +294,37 @@ class PpfControllerNode(Node):
         self._command_pub.publish(out)
         return out
 
+    def _record_trend(self, t_s: float, gaps, efforts) -> None:
+        """Gap as measured (NaN when missing) and force sent, per channel; a full block
+        goes out on /strip/gap_trend (line status and HMI trends, never 1 kHz scalars)."""
+        full = False
+        for ch, gap, force in zip(self.channels, gaps, efforts):
+            full = ch.trend.add(t_s, gap, force) or full
+        if full:
+            self._publish_trend()
+
+    def _publish_trend(self) -> None:
+        blocks = [ch.trend.take() for ch in self.channels]
+        n = min(len(b[1]) for b in blocks)
+        out = Float64MultiArray()
+        out.layout.dim = [
+            MultiArrayDimension(label='channel', size=len(blocks), stride=2 * n * len(blocks)),
+            MultiArrayDimension(label='gap_m,force_n', size=2, stride=2 * n),
+            MultiArrayDimension(label='sample', size=n, stride=n)]
+        header = [blocks[0][0], self._period_s] + [float(ch.number) for ch in self.channels]
+        out.layout.data_offset = len(header)
+        out.data = np.concatenate([np.asarray(header)] +
+                                  [np.concatenate([g[:n], f[:n]]) for _, g, f in blocks])
+        self._trend_pub.publish(out)
+
     def _time_jumped_back(self, stamp: int) -> None:
         back_s = (self._last_stamp_ns - stamp) * 1e-9
         self.get_logger().warn(f'sample time jumped back by {back_s:.6f} s (replay or '
                                'simulation reset): filter and integrator states reset')
         for ch in self.channels:
             ch.controller.reset()
+            if ch.trend is not None:
+                ch.trend.clear()
             ch.last_good_stamp_ns = None
             ch.counts['time_resets'] += 1
             ch.last_problem = f'time jumped back by {back_s:.6f} s: states reset'

@@ -39,7 +39,25 @@ SCHEDULE = '/strip/schedule'
 PLANT_STATUS = '/strip/plant_status'
 """Plant status (see strip_sim): contact fault, timed-out channels, disturbances."""
 
+GAP_TREND = '/strip/gap_trend'
+"""std_msgs/Float64MultiArray, one block per controller node every 100 samples (10 Hz at
+1 kHz, line time): layout.data_offset header = [start_time_s, sample_period_s, channel
+numbers...], then per channel (dim 0) the gaps [m] and the forces sent [N] (dim 1) of
+each sample (dim 2).  A missing or rejected gap is NaN.  Low rate: for status and trends."""
+
+LINE_STATUS = '/strip/line_status'
+"""diagnostic_msgs/DiagnosticArray, 10 Hz, latched: the line status for HMIs (keys in
+strip_ros_common.status_keys): a 'line' status, one per channel, one per alarm."""
+
+LINE_SPEED = '/strip/line_speed'
+"""std_msgs/Float64: line speed [m/s]."""
+
 DIAGNOSTICS = '/diagnostics'
+DIAGNOSTICS_AGG = '/diagnostics_agg'
+"""diagnostic_msgs/DiagnosticArray: /diagnostics grouped by path (diagnostic_aggregator
+convention), 1 Hz and at once on a change to ERROR."""
+DIAGNOSTICS_TOPLEVEL = '/diagnostics_toplevel_state'
+"""diagnostic_msgs/DiagnosticStatus: the line's overall level (latched)."""
 CLOCK = '/clock'
 
 N_CHANNELS = 5

@@ -5,6 +5,7 @@ line:
   controllers: single      # single: five channels in one process | per_channel
   channels: [1, 2, 3, 4, 5]
   scheduler: true          # start the gain scheduler (if installed)
+  status: true             # start strip_status: /strip/line_status, /diagnostics_agg
   record: true             # start `strip-bag record` into bag_dir/<timestamp>/
   bag_dir: bags
   log_dir: log             # node logs and the generated parameter file
