@@ -37,8 +37,8 @@ OK, WARN, ERROR, STALE = 0, 1, 2, 3
 PARAMETERS = {
     'channels': ([1, 2, 3, 4, 5], 'channels of the line, 1-5', None, True),
     'actuator_offsets_m': ([-0.5, -0.25, 0.0, 0.25, 0.5],
-                           'actuator positions across the width, one per channel [m] (for '
-                           'the bow)', None, True),
+                           'positions of actuators 1-5 across the width [m] (index n-1 for '
+                           'channel n; for the bow)', None, True),
     'publish_period_s': (0.1, 'period of /strip/line_status [s] (wall clock)', (0.02, 10.0),
                          True),
     'window_s': (1.0, 'sliding window of the vibration figures [s] of line time',
@@ -101,8 +101,13 @@ class StatusNode(Node):
                                                              read_only))
         v = {name: self.get_parameter(name).value for name in PARAMETERS}
         channels = tuple(int(c) for c in v['channels'])
+        offsets = list(v['actuator_offsets_m'])
+        if len(offsets) != 5 or any(not 1 <= c <= 5 for c in channels):
+            raise ValueError(f'actuator_offsets_m must give the 5 actuator positions (index '
+                             f'n-1 for channel n) and channels be 1-5, got {offsets} and '
+                             f'{list(channels)}')
         self.status = LineStatus(LineStatusSettings(
-            channels=channels, actuator_offsets_m=tuple(v['actuator_offsets_m']),
+            channels=channels, actuator_offsets_m=tuple(offsets[c - 1] for c in channels),
             window_s=v['window_s'], sample_period_s=v['sample_period_s'],
             nominal_gap_m=v['nominal_gap_m'], force_limit_n=v['force_limit_n'],
             stale_after_s=v['trend_stale_s']))
