@@ -88,9 +88,10 @@ def test_controller_publishes_blocks_of_gaps_and_forces(rclpy_context):
 
 class StatusHarness:
     def __init__(self, context, **params):
-        overrides = [Parameter(k, value=v) for k, v in dict(
-            publish_period_s=0.05, window_s=0.2, trend_stale_s=1.0, diagnostics_stale_s=2.0,
-            aggregate_period_s=0.5).items()] + [Parameter(k, value=v) for k, v in params.items()]
+        settings = dict(publish_period_s=0.05, window_s=0.2, trend_stale_s=1.0,
+                        diagnostics_stale_s=5.0, aggregate_period_s=0.5)
+        settings.update(params)
+        overrides = [Parameter(k, value=v) for k, v in settings.items()]
         self.node = StatusNode(context=context, parameter_overrides=overrides)
         self.probe = rclpy.create_node('probe', context=context)
         p = self.probe
@@ -133,7 +134,8 @@ class StatusHarness:
 
 
 def test_line_status_from_blocks_schedule_and_diagnostics(rclpy_context):
-    h = StatusHarness(rclpy_context)
+    h = StatusHarness(rclpy_context, aggregate_period_s=3.0, trend_stale_s=8.0,
+                      diagnostics_stale_s=20.0)
     try:
         ok = {c: (0, 'controlling') for c in range(1, 6)}
         h.controller_diag(ok)
@@ -172,16 +174,20 @@ def test_line_status_from_blocks_schedule_and_diagnostics(rclpy_context):
 
         # channel 2 fails: ERROR published at once on /diagnostics_agg, an alarm listed,
         # failure on the line status; the others keep their state
+        # (aggregate period 3 s: sent right after a periodic one, the ERROR must come
+        # before the next period)
+        n_agg = len(h.agg)
+        assert h.spin_until(lambda: len(h.agg) > n_agg, timeout=10.0)
         n_agg = len(h.agg)
         sent = time.monotonic()
         h.controller_diag({**ok, 2: (2, 'input timeout: no good gap sample')})
         assert h.spin_until(lambda: len(h.agg) > n_agg and any(
-            s.level == b'\x02' for s in h.agg[-1].status), timeout=0.4), \
+            s.level == b'\x02' for s in h.agg[-1].status), timeout=2.5), \
             'ERROR not published at once'
-        assert time.monotonic() - sent < 0.45  # not the 0.5 s aggregate period
+        assert time.monotonic() - sent < 2.5
         assert h.spin_until(lambda: h.top[-1].level == b'\x02')
-        assert h.spin_until(lambda: K.alarm_status_name('strip_ppf_controller: channel 2')
-                            in h.latest())
+        assert h.spin_until(lambda: h.latest()['channel 2'][1][K.CHANNEL_STATE] == 'faulted')
+        assert K.alarm_status_name('strip_ppf_controller: channel 2') in h.latest()
         ch2 = h.latest()['channel 2'][1]
         assert ch2[K.CHANNEL_STATE] == 'faulted' and ch2[K.HEALTH_NAME] == 'FAILURE'
         assert h.latest()['channel 1'][1][K.CHANNEL_STATE] == 'controlling'
@@ -203,7 +209,7 @@ def test_line_status_from_blocks_schedule_and_diagnostics(rclpy_context):
                             not in h.latest())
 
         # no more blocks: the channels go stale (failure) within trend_stale_s
-        assert h.spin_until(lambda: h.latest()['channel 4'][1][K.STALE] == 'true', 3.0)
+        assert h.spin_until(lambda: h.latest()['channel 4'][1][K.STALE] == 'true', 12.0)
         assert h.latest()['channel 4'][1][K.HEALTH_NAME] == 'FAILURE'
     finally:
         h.close()
