@@ -1,7 +1,7 @@
 """Whole-graph speed: real-time loop closure and latency, CPU per process, lockstep speed.
 
     .venv/bin/python bench/bench_graph.py [--runs 3] [--seconds 20] [--no-fifo]
-        [--variants realtime:normal,realtime:fifo,lockstep:normal]
+        [--variants realtime:normal,realtime:fifo,lockstep:normal] [--foxglove]
 
 Starts the graph as strip-line does (plant, one five-channel controller process, gain
 scheduler, recorder; own ROS domain, localhost) and reads the plant's status, which
@@ -13,6 +13,11 @@ SCHED_FIFO (chrt -f 50, strip-line's default) if the machine allows; lockstep
 (simulated s per wall s).  The variants run interleaved, one run each per round, so
 that all see the same machine.  Prints one JSON document (medians over the runs, the
 machine's busy and steal shares from /proc/stat).  Never fails on speed.
+
+--foxglove: every variant runs twice per round, interleaved, with the line's Foxglove
+server (`strip-bag live`, as strip-line starts it): once with no client, once with one
+client (bench/foxglove_sink.py, its own process) subscribed to every topic at full
+rate; the CPU of both and the messages the client received are in the figures.
 """
 
 from __future__ import annotations
@@ -56,9 +61,12 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
     line.fifo_priority 50: plant and controller under SCHED_FIFO 50.  extras: 'status'
     adds strip_status (line status, diagnostics aggregation); 'notrend' runs the
     controller without its /strip/gap_trend blocks (the cost of the line status on the
-    loop is the difference)."""
+    loop is the difference); 'foxglove' adds the line's Foxglove server (strip-bag live)
+    with no client, 'foxglove_client' the server and one full-rate client."""
     from strip_line.config import nest
     from strip_line.process import Child, ProcessManager
+    foxglove = ('client' if 'foxglove_client' in extras else
+                'idle' if 'foxglove' in extras else 'off')
     domain = random.SystemRandom().randint(1, 100)
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
                PYTHONUNBUFFERED='1', OPENBLAS_NUM_THREADS='1', OMP_NUM_THREADS='1')
@@ -103,6 +111,16 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
                 str(BIN / 'strip-bag'), 'record', '--output', str(tmp / 'bags')],
                 tmp / 'rec.log', env=env, ready_line='strip-bag: recording to'),
                 ready_timeout_s=60)
+        if foxglove != 'off':
+            port = _free_port()
+            pm.start(Child('strip_foxglove', [str(BIN / 'strip-bag'), 'live', '--port',
+                                              str(port)], tmp / 'foxglove.log', env=env,
+                           ready_line='strip-bag: foxglove server on'), ready_timeout_s=60)
+        if foxglove == 'client':
+            pm.start(Child('foxglove_client', [sys.executable, str(Path(__file__).parent
+                                                                  / 'foxglove_sink.py'),
+                                               f'ws://127.0.0.1:{port}'],
+                           tmp / 'client.log', env=env))
         for name, (exe, _) in nodes.items():
             argv = [str(BIN / exe), '--ros-args', '--params-file', str(params),
                     '-r', f'__node:={name}']
@@ -135,6 +153,10 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)
         pm.stop_all()
+    client = None
+    if foxglove == 'client':
+        lines = (tmp / 'client.log').read_text().strip().splitlines()
+        client = json.loads(lines[-1]) if lines and lines[-1].startswith('{') else None
     samples = sum(int(s['samples_in_period']) for s in window)
     closed = sum(int(s['samples_in_period']) * float(s['loops_closed_pct']) / 100
                  for s in window if s['loops_closed_pct'] != 'nan')
@@ -156,7 +178,17 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
         'machine_busy_pct': round(100 * sum(stat[:3] + stat[5:7]) / max(1, sum(stat)), 1),
         'machine_steal_pct': round(100 * stat[7] / max(1, sum(stat)), 1),
         'dead_nodes': dead,
+        'foxglove': foxglove,
+        'foxglove_client_msgs_per_s': round(client['messages'] / client['seconds'], 1)
+        if client and client['seconds'] else None,
     }
+
+
+def _free_port() -> int:
+    import socket
+    with socket.socket() as sock:
+        sock.bind(('127.0.0.1', 0))
+        return sock.getsockname()[1]
 
 
 def median_of(runs: list[dict]) -> dict:
@@ -167,6 +199,7 @@ def median_of(runs: list[dict]) -> dict:
     out = {'runs': len(runs), 'sim_s_per_wall_s': med('sim_s_per_wall_s'),
            'loop_rate_hz': med('loop_rate_hz'), 'loops_closed_pct': med('loops_closed_pct'),
            'machine_steal_pct': med('machine_steal_pct'),
+           'foxglove_client_msgs_per_s': med('foxglove_client_msgs_per_s'),
            'latency_us': {k: med('latency_us', k) for k in runs[0]['latency_us']},
            'cpu_pct_per_process': {n: float(np.median([r['cpu_pct_per_process'][n]
                                                        for r in runs]))
@@ -183,7 +216,10 @@ def main() -> int:
     ap.add_argument('--variants', default='all',
                     help="comma list of mode:sched[:extra+extra], e.g. "
                          "'realtime:normal:notrend,realtime:normal:status'; extras: status, "
-                         "notrend")
+                         "notrend, foxglove, foxglove_client")
+    ap.add_argument('--foxglove', action='store_true',
+                    help='each variant with the Foxglove server: no client, and one '
+                    'client subscribed to everything at full rate')
     args = ap.parse_args()
     fifo_ok = not args.no_fifo and shutil.which('chrt') is not None and subprocess.run(
         ['chrt', '-f', '50', 'true'], capture_output=True).returncode == 0
@@ -204,6 +240,9 @@ def main() -> int:
               'graph': 'strip_sim + strip_ppf_controller (5 channels, 1 process) + '
                        'gain_scheduler + strip-bag record',
               'sample_rate_hz': 1000}
+    if args.foxglove:
+        variants = [(mode, sched, extras + (f,)) for mode, sched, extras in variants
+                    for f in ('foxglove', 'foxglove_client')]
     runs = {v: [] for v in variants}
     for _ in range(args.runs):  # interleaved, so that every variant sees the same machine
         for mode, sched, extras in variants:

@@ -342,9 +342,19 @@ def ros_service(node: Node, name: str, type_name: str):
     return foxglove.Service(name, schema=_srv_schema(type_name), handler=handler)
 
 
-def run(options: fs.ServerOptions, topics=None) -> int:
-    """Serves until SIGINT/SIGTERM; returns the exit code."""
+def run(options: fs.ServerOptions, topics=None, nice: int = 10) -> int:
+    """Serves until SIGINT/SIGTERM; returns the exit code.
+
+    nice: added to the process's niceness before any thread starts (the SDK's threads
+    inherit it), so on a busy machine the loop's processes get the CPU first."""
+    import os
+
     from rclpy.experimental import EventsExecutor
+    if nice:
+        try:
+            os.nice(nice)
+        except OSError as exc:
+            fs.say(f'warning: cannot lower the priority (nice {nice}): {exc}', err=True)
     for warning in fs.check_options(options):
         fs.say(warning, err=True)
     stop = threading.Event()

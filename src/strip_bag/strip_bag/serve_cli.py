@@ -26,6 +26,8 @@ def add_server_parsers(sub, positive) -> None:
     live.add_argument('--max-rate-hz', type=positive(float), default=0.0, metavar='HZ',
                       help='at most HZ messages per second per topic to the clients '
                       '(0 = every message)')
+    live.add_argument('--nice', type=int, default=10, metavar='N',
+                      help='run at niceness +N (default 10: the loop gets the CPU first)')
     live.add_argument('--parameters', action='store_true',
                       help="let clients get and set ROS parameters and call the graph's "
                       'Trigger/SetBool services (off by default)')
@@ -52,7 +54,7 @@ def cmd_live(args) -> int:
     from strip_bag.live import run
     options = options_from(args, max_rate_hz=args.max_rate_hz, parameters=args.parameters)
     fs.check_options(options)
-    return run(options, args.topics)
+    return run(options, args.topics, nice=args.nice)
 
 
 def cmd_serve(args) -> int:
