@@ -1,6 +1,14 @@
+# The committed sample recording (bags/sample): a short version of the default scenario,
+# recorded by `strip-line run --scenario bags/sample/scenario.yaml` (lockstep clock,
+# default line configuration).
 name: sample
-description: open loop, PPF at 600 kgf, tension step to 800 kgf
-phases:
-  - {name: open loop 600 kgf, duration_s: 4.0, k_ppf: 0.0, k_int: 0.0}
-  - {name: PPF 600 kgf, duration_s: 4.0, k_ppf: 2000.0, k_int: 10.0}
-  - {name: PPF 800 kgf, duration_s: 4.0, k_ppf: 2600.0, tension_kgf: 800.0}
+duration_s: 20.0
+initial_tension_kgf: 600
+events:
+  - {at_s: 0.0, set: {scheduler: {margin: 0.01}, controllers: {k_int: 0.0}},
+     log: 'control off at 600 kgf'}
+  - {at_s: 4.0, set: {scheduler: {margin: 0.8}, controllers: {k_int: 5000.0}},
+     log: 'PPF + flatness control on'}
+  - {at_s: 9.0, set: {plant: {crossbow.enabled: true, crossbow.depth_m: 0.001}},
+     log: 'crossbow 1 mm appears; the integral loop flattens the strip'}
+  - {at_s: 13.0, tension_kgf: 1300, log: 'tension step to 1300 kgf'}

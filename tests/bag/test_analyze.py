@@ -86,11 +86,14 @@ def test_open_loop_only_bag_has_no_reduction(tmp_path):
     assert 'open loop' in text and '%' not in text.split('\n')[2]
 
 
-def test_welch_matches_scipy():
-    from scipy.signal import welch
+def test_welch_spectrum_holds_the_power_of_a_sinusoid_and_skips_nan_rows():
     from strip_bag.analyze import welch_psd
-    x = np.random.default_rng(1).standard_normal((10_000, 5))
-    f_ref, p_ref = welch(x, fs=1000.0, nperseg=4096, axis=0)
-    f, p = welch_psd(x, 1e-3)
-    np.testing.assert_allclose(f, f_ref)
-    np.testing.assert_allclose(p, p_ref, rtol=1e-10)
+    dt, amplitude = 1e-3, 1e-3
+    t = np.arange(20_000) * dt
+    x = np.column_stack([amplitude * np.sin(2 * np.pi * 5.0 * t + j) for j in range(5)])
+    x[100] = np.nan  # a lost reading drops its row, not the spectrum
+    f, p = welch_psd(x, dt)
+    df = f[1] - f[0]
+    assert f[np.argmax(p[:, 0])] == pytest.approx(5.0, abs=df)
+    np.testing.assert_allclose(p.sum(axis=0) * df, amplitude ** 2 / 2, rtol=0.01)
+    assert welch_psd(x[:10], dt) == (None, None)
