@@ -223,3 +223,37 @@ def test_unwritable_output_is_one_line(tmp_path):
     (tmp_path / 'bags' / 'taken').mkdir(parents=True)
     result = run_cli('record', '--output', tmp_path / 'bags', '--name', 'taken')
     assert result.returncode == 2 and 'exists already' in result.stderr
+
+
+def _scanned(path, topics=None):
+    from strip_bag.bagreader import scan_file
+    return [(c.topic, m.log_time, bytes(m.data)) for c, m in scan_file(path, topics=topics)]
+
+
+def test_intact_file_through_the_index_gives_what_the_scan_gives(tmp_path):
+    from strip_bag.bagreader import Exclude
+    write_bag(tmp_path / 'b', chunk_every=20)
+    path = tmp_path / 'b' / 'b_0.mcap'
+    reports = []
+    indexed = [(m.topic, m.log_time, m.data) for m in iter_bag(open_bag(tmp_path / 'b'),
+                                                                reports=reports)]
+    assert indexed == _scanned(path)
+    assert reports[0].complete and reports[0].chunks == len(_chunk_offsets(path))
+    skip = Exclude({'/strip/gaps'})
+    only = [(m.topic, m.log_time, m.data) for m in iter_bag(open_bag(path), topics=skip)]
+    assert only == _scanned(path, skip) and {t for t, _, _ in only} == {
+        '/strip/displacement_true', '/strip/tension'}
+
+
+def test_a_bad_chunk_in_an_indexed_file_is_scanned_past_without_duplicates(tmp_path):
+    expected = write_bag(tmp_path / 'b', chunk_every=20)
+    path = tmp_path / 'b' / 'b_0.mcap'
+    offsets = _chunk_offsets(path)
+    data = bytearray(path.read_bytes())
+    data[offsets[5] + 60: offsets[5] + 120] = os.urandom(60)  # summary and index intact
+    path.write_bytes(bytes(data))
+    reports = []
+    got = [(m.topic, m.log_time) for m in iter_bag(open_bag(path), reports=reports)]
+    assert len(got) == len(set(got)) == sum(expected.values()) - 40
+    assert got == [(t, lt) for t, lt, _ in _scanned(path)]
+    assert reports[0].damaged and 'indexed reader failed' in reports[0].problems[0]

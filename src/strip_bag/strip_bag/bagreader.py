@@ -1,10 +1,12 @@
 """Reading bags, damaged ones included (no rclpy).
 
-A bag is a folder (metadata.yaml + *.mcap) or one .mcap file.  `scan_file` walks the
+A bag is a folder (metadata.yaml + *.mcap) or one .mcap file.  An intact file is read
+through the mcap indexed reader (its summary and chunk index); `scan_file` walks the
 records of an MCAP file itself instead of trusting its summary, so that a file cut
 mid-chunk (recorder killed), with garbage bytes inside, or without its index still gives
-every intact chunk: a record that does not parse, or a chunk whose decompression or CRC
-fails, is reported and the scan resynchronises on the next plausible record.
+every intact chunk (`iter_bag` uses it for a file without summary and index, `strip-bag
+recover` for every file): a record that does not parse, or a chunk whose decompression
+or CRC fails, is reported and the scan resynchronises on the next plausible record.
 """
 
 import mmap
@@ -373,7 +375,11 @@ class BagMessage:
 
 
 def iter_bag(bag: Bag, topics=None, reports=None, contents=None):
-    """Yields BagMessage of every readable message of every file of the bag, file order."""
+    """Yields BagMessage of every readable message of every file of the bag, file order.
+
+    A complete file (summary and chunk index at its end) is read through the mcap indexed
+    reader; any other through the resynchronising scan_file, which salvages what it can.
+    """
     for path in bag.files:
         file_contents = FileContents()
         report = ScanReport(path)
@@ -381,11 +387,56 @@ def iter_bag(bag: Bag, topics=None, reports=None, contents=None):
             reports.append(report)
         if contents is not None:
             contents.append(file_contents)
-        for channel, message in scan_file(path, file_contents, report, topics):
+        for channel, message in _file_messages(path, file_contents, report, topics):
             schema = file_contents.schemas.get(channel.schema_id)
             type_name = schema.name if schema is not None else ''
             yield BagMessage(channel.topic, type_name, message.log_time, message.publish_time,
                              message.data)
+
+
+def _file_messages(path, contents, report, topics):
+    """The indexed reader for an intact file; should it fail inside (a chunk that does not
+    decompress), the scan takes over after the messages already given (same file order)."""
+    summary = read_summary(path)
+    given = 0
+    if summary is not None and summary.chunk_indexes:
+        try:
+            for item in _indexed_messages(path, summary, contents, report, topics):
+                given += 1
+                yield item
+            return
+        except Exception as exc:  # noqa: BLE001 - the mcap reader raises many kinds
+            report.problem(f'the indexed reader failed after {given} messages '
+                           f'({type(exc).__name__}); the rest of the file was scanned')
+            report.has_footer = report.complete = False
+            report.chunks = 0
+            report.compression.clear()
+    scanned = scan_file(path, FileContents() if given else contents, report, topics)
+    for k, item in enumerate(scanned):
+        if k >= given:
+            yield item
+
+
+def _indexed_messages(path, summary, contents, report, topics):
+    """(channel, message) of an intact file, in file order, through the chunk index."""
+    contents.schemas.update(summary.schemas)
+    contents.channels.update(summary.channels)
+    wanted = [c.topic for c in summary.channels.values()
+              if topics is None or c.topic in topics]
+    report.size = Path(path).stat().st_size
+    report.chunks = len(summary.chunk_indexes)
+    report.compression.update(i.compression or 'none' for i in summary.chunk_indexes)
+    with open(path, 'rb') as handle:
+        reader = make_reader(handle)
+        contents.header = reader.get_header()
+        contents.attachments.extend(reader.iter_attachments())
+        contents.metadata.extend(reader.iter_metadata())
+        if wanted:
+            for _, channel, message in reader.iter_messages(topics=wanted,
+                                                            log_time_order=False):
+                yield channel, message
+    report.messages = summary.statistics.message_count
+    report.has_footer = report.complete = True
 
 
 def describe_damage(reports) -> str:
