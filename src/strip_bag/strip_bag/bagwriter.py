@@ -57,6 +57,8 @@ class TopicInfo:
     qos_profiles: list = field(default_factory=list)
     type_hash: str = ''
     count: int = 0
+    schema_encoding: str = 'ros2msg'
+    schema_data: bytes | None = None  # None: the definition of msgdefs
 
 
 class BagWriter:
@@ -121,24 +123,43 @@ class BagWriter:
 
     def _register(self, topic_id):
         topic = self.topics[topic_id]
-        if topic.type not in self._schema_ids:
+        if not topic.type:
+            self._schema_ids[''] = 0  # a channel whose schema was lost (recover)
+        elif topic.type not in self._schema_ids:
+            data = (topic.schema_data if topic.schema_data is not None
+                    else msgdefs.schema_text(topic.type).encode())
             self._schema_ids[topic.type] = self._writer.register_schema(
-                name=topic.type, encoding='ros2msg',
-                data=msgdefs.schema_text(topic.type).encode())
+                name=topic.type, encoding=topic.schema_encoding, data=data)
         self._file_channel[topic_id] = self._writer.register_channel(
             topic=topic.name, message_encoding='cdr', schema_id=self._schema_ids[topic.type],
             metadata={'offered_qos_profiles': qos_yaml(topic.qos_profiles),
                       'topic_type_hash': topic.type_hash})
 
     # -- content ---------------------------------------------------------------------------
-    def add_topic(self, name: str, type_name: str, qos_profiles=None) -> int:
-        """Registers a topic; returns its id for `write`.  Raises MessageDefinitionError."""
-        msgdefs.schema_text(type_name)  # fail early if the definition is missing
+    def add_topic(self, name: str, type_name: str, qos_profiles=None, schema=None,
+                  type_hash=None) -> int:
+        """Registers a topic; returns its id for `write`.
+
+        The schema is the definition of msgdefs (MessageDefinitionError if it has none),
+        unless ``schema`` = (encoding, data) gives the one of another recording (recover;
+        an empty type_name with schema ('', b'') is a channel whose schema was lost).
+        """
+        if schema is None:
+            msgdefs.schema_text(type_name)  # fail early if the definition is missing
+            info = TopicInfo(name, type_name, list(qos_profiles or []),
+                             msgdefs.type_hash(type_name) if type_hash is None else type_hash)
+        else:
+            info = TopicInfo(name, type_name, list(qos_profiles or []), type_hash or '',
+                             schema_encoding=schema[0], schema_data=bytes(schema[1]))
         topic_id = len(self.topics) + 1
-        self.topics[topic_id] = TopicInfo(name, type_name, list(qos_profiles or []),
-                                          msgdefs.type_hash(type_name))
+        self.topics[topic_id] = info
         self._register(topic_id)
         return topic_id
+
+    def start_file(self):
+        """Closes the open file and continues in the next `<name>_<i>.mcap`."""
+        self._close_file()
+        self._open_file()
 
     def add_attachment(self, name: str, data: bytes, media_type='application/yaml'):
         """Stores a file (parameters, scenario) in this and every later split file."""
