@@ -9,13 +9,8 @@ from strip_model.fem import build_fe_model
 from strip_model.krylov import reduce
 from strip_model.params import StripParameters, kgf_to_n
 from strip_model.plant import DiscreteStripPlant
-from strip_model.schedule import (
-    GainSchedule,
-    GuardSettings,
-    InstabilityGuard,
-    ScheduleSettings,
-    StabilityLimits,
-)
+from strip_model.guard import GuardSettings, InstabilityGuard
+from strip_model.schedule import GainSchedule, ScheduleSettings, StabilityLimits
 from strip_model.stability import k_crit
 
 T600, T800, T1300 = kgf_to_n(600), kgf_to_n(800), kgf_to_n(1300)
@@ -295,9 +290,9 @@ def test_guard_restarts_windows_when_time_jumps_back():
     guard = InstabilityGuard()
     for k in range(2000):
         guard.update([1e-3 * 1.001 ** k] + [0.0] * 4, k * DT)
-    assert len(guard._means) > 0
+    assert len(guard._peaks) > 0
     guard.update([0.0] * 5, 0.0)
-    assert len(guard._means) == 0
+    assert len(guard._peaks) == 0
 
 
 def test_guard_settings_validated():

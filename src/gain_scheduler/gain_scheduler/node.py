@@ -28,13 +28,8 @@ from std_msgs.msg import Float64, Float64MultiArray
 from std_srvs.srv import Trigger
 from strip_model.actuator import electromagnet_negative_stiffness
 from strip_model.params import StripParameters, kgf_to_n
-from strip_model.schedule import (
-    GainSchedule,
-    GuardSettings,
-    InstabilityGuard,
-    ScheduleSettings,
-    StabilityLimits,
-)
+from strip_model.guard import GuardSettings, InstabilityGuard
+from strip_model.schedule import GainSchedule, ScheduleSettings, StabilityLimits
 
 from strip_ros_common.main import run_node
 from strip_ros_common.params import descriptor as _descriptor

@@ -1,4 +1,4 @@
-"""Online PPF gain schedule K_PPF = margin (K_crit(T) - k_neg) and the instability guard.
+"""Online PPF gain schedule K_PPF = margin (K_crit(T) - k_neg).
 
 The stability limit K_crit(T) = 1 / lambda_max(g(T)) (eqs. 48-50) grows with the line
 tension T, so the gain that is safe at one tension may be unstable at a lower one.  The
@@ -24,12 +24,8 @@ rules of :class:`GainSchedule` (ROS-free, time comes in as ``dt``):
 * the magnets' negative stiffness k_neg [N/m] per actuator lowers the limit to
   K_crit - k_neg (an extra stiffness -k_neg at every actuator shifts 1/lambda_max(g) by
   exactly -k_neg, see :mod:`strip_model.stability`);
-* a cap (set by the instability guard) bounds the applied gain until it is cleared; after
-  that the gain rises at the limited rate.
-
-:class:`InstabilityGuard` watches the displacements: it latches a trip when the window
-mean of some channel drifts away exponentially (the PPF loop goes unstable at DC) or
-when a displacement exceeds an absolute excursion limit.
+* a cap (set by the instability guard, :mod:`strip_model.guard`) bounds the applied gain
+  until it is cleared; after that the gain rises at the limited rate.
 """
 
 from __future__ import annotations
@@ -39,7 +35,7 @@ import math
 import threading
 import time
 from collections import OrderedDict, deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -540,166 +536,3 @@ class GainSchedule:
                         else self.tuning.filter_damping,
                         predicted_broadband_db=None if self.tuning is None
                         else self.tuning.predicted_broadband_db)
-
-
-# --- instability guard ----------------------------------------------------------------
-
-@dataclass(frozen=True)
-class GuardSettings:
-    """Instability guard thresholds (SI units).
-
-    ``window_s``: interval [s] at which the drift is checked; ``smoothing_s``: time
-    constant [s] of the two-pole low-pass that removes the vibration from w (1.6 Hz: the
-    5 Hz eccentricity and the strip modes, 7 Hz and up, are attenuated 10-30 times);
-    ``growth_windows``: consecutive growing windows needed; ``min_window_growth``: each
-    window mean at least this factor above the previous; ``growth_factor``: total growth
-    over those windows; ``floor_m``: a drift below this never trips (noise, crossbow
-    residue); ``excursion_limit_m``: |w| beyond it trips at once (the magnets are
-    ``nominal_gap`` = 15 mm away); ``trip_gain_fraction``: K_PPF after a trip, as a
-    fraction of the gain at the trip.
-    """
-
-    window_s: float = 0.2
-    smoothing_s: float = 0.1
-    growth_windows: int = 4
-    min_window_growth: float = 1.1
-    growth_factor: float = 1.6
-    floor_m: float = 0.5e-3
-    excursion_limit_m: float = 6e-3
-    trip_gain_fraction: float = 0.25
-
-    def __post_init__(self) -> None:
-        _number('window_s [s]', self.window_s, 0.0, 10.0, open_low=True)
-        _number('smoothing_s [s]', self.smoothing_s, 0.0, 10.0, open_low=True)
-        if not isinstance(self.growth_windows, int) or not 2 <= self.growth_windows <= 50:
-            raise ValueError(f'growth_windows must be an integer 2-50, got '
-                             f'{self.growth_windows!r}')
-        _number('min_window_growth', self.min_window_growth, 1.0, 100.0, open_low=True)
-        _number('growth_factor', self.growth_factor, 1.0, 1e3, open_low=True)
-        _number('floor_m [m]', self.floor_m, 0.0, 1.0)
-        _number('excursion_limit_m [m]', self.excursion_limit_m, 0.0, 1.0, open_low=True)
-        _number('trip_gain_fraction', self.trip_gain_fraction, 0.0, 1.0)
-
-
-@dataclass
-class GuardTrip:
-    reason: str
-    channel: int  # 1-based
-    time_s: float
-    level_m: float  # the window mean or displacement that tripped [m]
-
-
-@dataclass
-class InstabilityGuard:
-    """Latches a trip on an exponential drift of a channel or a large excursion.
-
-    Why a drift: the PPF loop on the collocated (negative-imaginary) strip loses
-    stability at DC, det(I - g K) = 0 (eqs. 49-50): beyond K_crit a real pole enters the
-    right half plane and the strip creeps towards a magnet without oscillating, and the
-    integral loop's limit is close to it (section 3.4, Fig. 13: the roots cross near the
-    origin).  Vibration (eccentricity, air-knife noise, resonances) is filtered out; its
-    envelope fluctuates too much to be a trustworthy sign of instability.
-
-    ``update(w, t)`` takes one sample of the displacements w [m] (NaN = missing) at time
-    t [s].  It low-passes w (two first-order stages of ``smoothing_s``) and, every
-    ``window_s``, takes the peak of |filtered displacement| per channel (a drift, or a
-    slow oscillation of the integral loop); it trips when, over the last
-    ``growth_windows`` intervals, that peak grew in each interval by at least
-    ``min_window_growth``, by ``growth_factor`` in total,
-    without slowing down (last ratio >= first ratio^0.8 and last step >= 1.2 x first
-    step: an exponential keeps its rate and its steps grow, a ramp such as a crossbow
-    appearing keeps its steps and a step response slows), and its size exceeds
-    ``floor_m``.  Independently, any |w| above ``excursion_limit_m`` trips at once.
-    """
-
-    settings: GuardSettings = field(default_factory=GuardSettings)
-    n_channels: int = 5
-    trip: GuardTrip | None = None
-
-    def __post_init__(self) -> None:
-        self.restart()
-
-    def restart(self) -> None:
-        """Forget the windows (time jumped); a latched trip stays."""
-        self._window_start = None
-        self._last_t = None
-        self._stage1 = None
-        self._stage2 = None
-        self._peak = np.zeros(self.n_channels)
-        self._signs = deque(maxlen=1)
-        self._means = deque(maxlen=self.settings.growth_windows + 1)
-
-    def reset(self) -> None:
-        """Clear a latched trip (operator action) and the windows."""
-        self.trip = None
-        self.restart()
-
-    @property
-    def tripped(self) -> bool:
-        return self.trip is not None
-
-    def update(self, w_m, t_s: float) -> GuardTrip | None:
-        """Feed one sample; returns the trip when this sample latches one."""
-        w = np.asarray(w_m, dtype=float)
-        if self._last_t is not None and t_s < self._last_t:
-            self.restart()
-        self._last_t = t_s
-        if self._window_start is None:
-            self._window_start = t_s
-        if self.trip is not None:
-            return None
-        valid = np.isfinite(w)
-        s = self.settings
-        size = np.where(valid, np.abs(w), 0.0)
-        if np.any(size > s.excursion_limit_m):
-            ch = int(np.argmax(size))
-            return self._latch(f'channel {ch + 1}: displacement {w[ch] * 1e3:+.2f} mm beyond '
-                               f'the {s.excursion_limit_m * 1e3:g} mm excursion limit',
-                               ch, t_s, w[ch])
-        if self._stage1 is None:
-            self._stage1 = np.where(valid, w, 0.0)
-            self._stage2 = self._stage1.copy()
-            self._filter_t = t_s
-        else:
-            a = 1.0 - math.exp(-max(t_s - self._filter_t, 0.0) / s.smoothing_s)
-            self._filter_t = t_s
-            self._stage1 += np.where(valid, a * (w - self._stage1), 0.0)
-            self._stage2 += a * (self._stage1 - self._stage2)
-        np.maximum(self._peak, np.abs(self._stage2), out=self._peak)
-        if t_s - self._window_start >= s.window_s:
-            self._means.append(self._peak.copy())
-            self._signs.append(np.sign(self._stage2))
-            self._peak[:] = 0.0
-            self._window_start = t_s
-            return self._check_drift(t_s)
-        return None
-
-    def _check_drift(self, t_s: float) -> GuardTrip | None:
-        s = self.settings
-        if len(self._means) <= s.growth_windows:
-            return None
-        size = np.array(self._means)  # (n+1, channels): window peaks of |low-passed w|
-        m = size * self._signs[-1]  # signed, for the message
-        with np.errstate(divide='ignore', invalid='ignore'):
-            ratios = size[1:] / size[:-1]
-            total = size[-1] / size[0]
-            steady = np.log(ratios[-1]) >= 0.8 * np.log(ratios[0])
-        steps = np.diff(size, axis=0)
-        accelerating = steps[-1] >= 1.2 * steps[0]  # a ramp's steps stay equal
-        hit = np.all(ratios >= s.min_window_growth, axis=0) & \
-            (total >= s.growth_factor) & steady & accelerating & (size[-1] >= s.floor_m)
-        hit &= np.all(np.isfinite(size), axis=0)
-        if not np.any(hit):
-            return None
-        ch = int(np.argmax(np.where(hit, size[-1], -1.0)))
-        span = s.growth_windows * s.window_s
-        rate = math.log(total[ch]) / span
-        return self._latch(f'channel {ch + 1}: low-frequency displacement grew '
-                           f'x{total[ch]:.1f} in {span:g} s (growth rate {rate:.2f} 1/s) to '
-                           f'{size[-1, ch] * 1e3:.2f} mm (now {m[-1, ch] * 1e3:+.2f} mm, '
-                           f'drifting towards a magnet): loop unstable', ch, t_s, m[-1, ch])
-
-    def _latch(self, reason, ch, t_s, level) -> GuardTrip:
-        self.trip = GuardTrip(reason=reason, channel=ch + 1, time_s=float(t_s),
-                              level_m=float(level))
-        return self.trip
