@@ -65,17 +65,20 @@ def test_eq65_printed_gain_and_sampled_limits(paper_report):
         integ['backward_euler']['continuous_gain_at_1e-2_hz'], rel=1e-3)
 
 
-def test_python_control_responses_equal_core():
+def test_scipy_freqz_responses_equal_core():
+    """paper/discrete's responses (scipy.signal.freqz) equal control.discrete_response."""
     freqs = np.array([0.5, 5.0, 120.0])
     wf, dt = 2 * np.pi * 10.0, 1e-3
     for form in ('dc_matched', 'zoh', 'paper_eq65'):
-        sys = discrete.ppf_transfer(form, wf, dt)
-        np.testing.assert_allclose(discrete._response(sys, freqs),
+        tf = discrete.ppf_transfer(form, wf, dt)
+        np.testing.assert_allclose(tf.response(freqs),
                                    discrete_response(*ppf_discrete(wf, 0.7, dt, form), freqs,
                                                      dt), rtol=1e-10)
     num, den = integral_discrete(10.0, dt, 'trapezoid')
-    np.testing.assert_allclose(discrete._response(discrete._tf(num, den, dt), freqs),
+    np.testing.assert_allclose(discrete.DiscreteTF(num, den, dt).response(freqs),
                                discrete_response(num, den, freqs, dt), rtol=1e-10)
+    h = discrete.continuous_ppf_response(wf, np.array([0.0, 10.0]))
+    np.testing.assert_allclose(h, [1.0, 1.0 / (2j * 0.7)], rtol=1e-12)  # DC 1, -j/(2 xi) at wf
 
 
 def test_bad_inputs():

@@ -3,8 +3,8 @@
 PPF forms (``control.ppf_discrete``): ``dc_matched`` (ours: the poles of eq. 65, numerator
 1 + P + Q so H(1) = 1), ``zoh`` (exact ZOH), ``impulse_invariant``, ``paper_eq65`` (the
 printed K_PPF,D).  Integral forms (``control.integral_discrete``): ``backward_euler``,
-``trapezoid``, ``paper_eq66`` (printed, pole at z = -1).  Frequency responses through
-python-control (``control.tf`` with dt); the sampled closed loop (ZOH strip + discrete PPF
+``trapezoid``, ``paper_eq66`` (printed, pole at z = -1).  Frequency responses by
+``scipy.signal.freqz``; the sampled closed loop (ZOH strip + discrete PPF
 on five channels) gives each PPF form's stability limit, to set beside the continuous
 K_crit.  The scan time is not printed in the paper; 1 ms (the graph's 1 kHz) is ours.
 """
@@ -20,23 +20,40 @@ from ..stability import k_crit_equal
 from . import context
 
 
-def _tf(num, den, dt):
-    import control as ct
-    # Coefficients in z^-1 of equal length are the same arrays in descending powers of z.
-    n = max(len(num), len(den))
-    num = np.pad(np.asarray(num, dtype=float), (0, n - len(num)))
-    den = np.pad(np.asarray(den, dtype=float), (0, n - len(den)))
-    return ct.tf(num, den, dt)
+class DiscreteTF:
+    """A discrete transfer function b(z^-1) / a(z^-1) at sample time dt [s] (eqs. 64-66)."""
+
+    def __init__(self, num, den, dt: float):
+        n = max(len(num), len(den))
+        # coefficients in z^-1 of equal length are the same arrays in descending powers of z
+        self.b = np.pad(np.asarray(num, dtype=float), (0, n - len(num)))
+        self.a = np.pad(np.asarray(den, dtype=float), (0, n - len(den)))
+        self.dt = float(dt)
+
+    @property
+    def num(self) -> np.ndarray:
+        """Numerator in descending powers of z, leading zeros dropped."""
+        return np.trim_zeros(self.b, 'f')
+
+    def response(self, freqs_hz) -> np.ndarray:
+        """H(e^{j 2 pi f dt}) at the frequencies [Hz]."""
+        from scipy.signal import freqz
+        return freqz(self.b, self.a, worN=np.asarray(freqs_hz, dtype=float),
+                     fs=1.0 / self.dt)[1]
+
+    def dc_gain(self) -> float:
+        return float(np.sum(self.b) / np.sum(self.a))
 
 
-def _response(sys, freqs_hz):
-    return np.asarray(sys(np.exp(2j * np.pi * np.asarray(freqs_hz) * sys.dt))
-                      if sys.dt else sys(2j * np.pi * np.asarray(freqs_hz)))
+def continuous_ppf_response(omega_f: float, freqs_hz) -> np.ndarray:
+    """The continuous PPF filter omega_f^2 / (s^2 + 2 xi omega_f s + omega_f^2) at j 2 pi f."""
+    s = 2j * np.pi * np.asarray(freqs_hz, dtype=float)
+    return omega_f ** 2 / (s * s + 2 * context.XI_F * omega_f * s + omega_f ** 2)
 
 
-def ppf_transfer(form: str, omega_f: float, dt: float):
-    """python-control TransferFunction of one discrete PPF form (unit gain, eq. 64)."""
-    return _tf(*ppf_discrete(omega_f, context.XI_F, dt, form), dt)
+def ppf_transfer(form: str, omega_f: float, dt: float) -> DiscreteTF:
+    """One discrete PPF form (unit gain, eq. 64)."""
+    return DiscreteTF(*ppf_discrete(omega_f, context.XI_F, dt, form), dt)
 
 
 def sampled_loop(ad, bd, c, k_ppf, filter_hz, dt, form='dc_matched', n_act=5):
@@ -106,27 +123,23 @@ def run(params: StripParameters = StripParameters(), dt: float = 1e-3,
             raise ValueError(f'filter frequency must be in (0, {0.25 / dt:g}) Hz, got {f!r}')
     if not np.isfinite(k_int) or k_int <= 0:
         raise ValueError(f'K_int must be positive, got {k_int!r}')
-    import control as ct
-
     nyquist = 0.5 / dt
     freqs = np.logspace(-2, np.log10(0.999 * nyquist), n_freq)
     out = {'dt_s': dt, 'nyquist_hz': nyquist, 'freqs_hz': freqs.tolist(), 'ppf': [],
            'integral': None, 'k_int': k_int}
     for f in filters_hz:
         wf = 2 * np.pi * f
-        cont = ct.tf([wf * wf], [1.0, 2 * context.XI_F * wf, wf * wf])
-        h_c = _response(cont, freqs)
+        h_c = continuous_ppf_response(wf, freqs)
         block = {'filter_hz': float(f), 'continuous_db': (20 * np.log10(np.abs(h_c))).tolist(),
                  'continuous_phase_deg': np.degrees(np.angle(h_c)).tolist(), 'forms': []}
         for form in PPF_FORMS:
             sys = ppf_transfer(form, wf, dt)
-            h = _response(sys, freqs)
+            h = sys.response(freqs)
             pts = np.array([1.0, f, 50.0])
-            hc_p, hd_p = _response(cont, pts), _response(sys, pts)
+            hc_p, hd_p = continuous_ppf_response(wf, pts), sys.response(pts)
             block['forms'].append({
-                'form': form, 'num': np.ravel(sys.num[0][0]).tolist(),
-                'den': np.ravel(sys.den[0][0]).tolist(),
-                'dc_gain': float(np.real(sys.dcgain())),
+                'form': form, 'num': sys.num.tolist(), 'den': sys.a.tolist(),
+                'dc_gain': sys.dc_gain(),
                 'db': (20 * np.log10(np.abs(h))).tolist(),
                 'phase_deg': np.degrees(np.angle(h)).tolist(),
                 'gain_ratio_at_1_f_50_hz': (np.abs(hd_p) / np.abs(hc_p)).tolist(),
@@ -143,8 +156,7 @@ def run(params: StripParameters = StripParameters(), dt: float = 1e-3,
              'forms': []}
     for form in INTEGRAL_FORMS:
         num, den = integral_discrete(k_int, dt, form)
-        sys = _tf(num, den, dt)
-        h = _response(sys, freqs)
+        h = DiscreteTF(num, den, dt).response(freqs)
         poles = np.roots(den)
         integ['forms'].append({
             'form': form, 'poles_z': [[float(z.real), float(z.imag)] for z in poles],
