@@ -3,7 +3,7 @@
 <package format="3">
   <name>strip_ros_common</name>
   <version>0.1.0</version>
-  <description>Shared ROS plumbing of the strip stabilizer graph: topic names, QoS profiles, message conversions, parameter helpers.</description>
+  <description>Shared ROS plumbing of the strip stabilizer graph: topic names, QoS profiles, parameter helpers, the node entry point.</description>
   <maintainer email="dev@strip-stabilizer.invalid">Strip stabilizer developers</maintainer>
   <license>Apache-2.0</license>
   <exec_depend>python3-numpy</exec_depend>

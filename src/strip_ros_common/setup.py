@@ -14,6 +14,6 @@ setup(
     zip_safe=True,
     maintainer='Strip stabilizer developers',
     maintainer_email='dev@strip-stabilizer.invalid',
-    description='Topic names, QoS profiles and message conversions of the strip graph.',
+    description='Topic names, QoS profiles, parameter helpers, node entry point (strip graph).',
     license='Apache-2.0',
 )

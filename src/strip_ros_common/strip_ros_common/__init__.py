@@ -1,1 +1,2 @@
-"""Shared ROS plumbing of the strip stabilizer graph (topics, QoS, conversions)."""
+"""Shared ROS plumbing of the strip stabilizer graph (topic names, QoS profiles, parameter
+descriptors, the node entry point)."""
