@@ -10,5 +10,6 @@ REPO = Path(__file__).resolve().parents[1]
 def test_ruff_clean():
     ruff = Path(sys.executable).parent / 'ruff'
     proc = subprocess.run([str(ruff), 'check', '--output-format', 'concise', 'src', 'tests',
-                           'bench'], cwd=REPO, capture_output=True, text=True, timeout=120)
+                           'bench', 'scripts'],
+                          cwd=REPO, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stdout + proc.stderr

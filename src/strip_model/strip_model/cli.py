@@ -89,8 +89,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--dt', type=float, default=1e-3, help='step for --export [s]')
     p.add_argument('--export', metavar='FILE.npz',
                    help='write A, B, C (continuous) and Ad, Bd (exact ZOH at --dt)')
-    command('summary', 'our numbers beside the paper (Table 2, eq. 62, Table 3)',
-            (600.0, 800.0, 1300.0))
+    p = command('summary', 'our numbers beside the paper (Table 2, eq. 62, Table 3)',
+                (600.0, 800.0, 1300.0))
+    p.add_argument('--markdown', action='store_true',
+                   help="the README's tables (600, 800, 1300 kgf; Table 3 also on the "
+                        '40x60 and 60x90 meshes)')
     p = command('tune', 'broadband PPF tuning: filter and gain minimising the vibration '
                 '(0-50 Hz, flat force PSD at the actuators) under K <= margin K_crit')
     p.add_argument('--margin', type=float, default=0.8,
@@ -296,7 +299,10 @@ def main(argv=None) -> int:
             started = time.perf_counter()
             result = paper_comparison(params, tensions)
             result['elapsed_s'] = time.perf_counter() - started
-            if args.json:
+            if args.markdown:
+                from .summary import k_crit_on_meshes, readme_markdown
+                print(readme_markdown(result, k_crit_on_meshes(params, tensions)))
+            elif args.json:
                 print(json.dumps(result, indent=1))
             else:
                 print_comparison(result)

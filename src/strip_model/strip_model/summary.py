@@ -96,3 +96,61 @@ def print_comparison(result: dict) -> None:
             print(f"  {r['tension_kgf']:7.1f} kgf  ours {r['k_crit']:8.1f}")
     if 'elapsed_s' in result:
         print(f"({result['elapsed_s']:.1f} s)")
+
+
+README_MESHES = ((40, 60), (60, 90))
+"""Finer meshes of the README's Table 3 (the conforming element converges from above)."""
+
+
+def _pct(x: float, digits: int = 2) -> str:
+    return f'{100 * x:+.{digits}f} %'.replace('-', '\u2212')
+
+
+def readme_markdown(result: dict, fine: dict) -> str:
+    """The README's Table 2, eq. (62) sentence and Table 3 (Markdown) of
+    :func:`paper_comparison` at 600, 800, 1300 kgf; ``fine`` maps (nx, ny) to the K_crit
+    [N/m] at those tensions on finer meshes (:func:`k_crit_on_meshes`)."""
+    blocks = {round(b['tension_kgf']): b['rows'] for b in result['table2']}
+    tensions = (600, 800, 1300)
+    lines = ['| row | ' + ' | '.join(f'{t} kgf paper | ours | error' for t in tensions) + ' |',
+             '|---|' + '---|---|---|' * len(tensions)]
+    for i in range(len(blocks[600])):
+        cells = []
+        for t in tensions:
+            r = blocks[t][i]
+            paper = f"{r['paper_hz']:.4f}" + (' (misprint)' if r['misprint'] else '')
+            ours = f"{r['ours_hz']:.4f}"
+            if t == tensions[0]:
+                ours += f" ({r['ours_label'][0]},{r['ours_label'][1]})"
+            cells += [paper, ours, _pct(r['rel_error'])]
+        lines.append(f'| {i + 1} | ' + ' | '.join(cells) + ' |')
+    table2 = '\n'.join(lines)
+    e = result['eq62']
+    ours, paper, err = (np.asarray(e[k]) for k in ('ours', 'paper', 'rel_error'))
+    off = ~np.eye(len(ours), dtype=bool)
+    diag = range(min(3, len(ours)))
+    eq62 = (f'Eq. (62), DC gain g = C K\u207b\u00b9 B at 600 kgf: every entry within '
+            f"{100 * e['max_abs_rel_error']:.2f} % (diagonal "
+            + ' / '.join(f'{1e3 * ours[i, i]:.4f}' for i in diag) + ' against '
+            + ' / '.join(f'{1e3 * paper[i, i]:.4f}' for i in diag)
+            + f' \u00d7 10\u207b\u00b3 m/N; off-diagonal entries within '
+            f'{100 * np.abs(err[off]).max():.2f} %).')
+    p = StripParameters()
+    header = (f'| tension | paper | ours {p.mesh_nx}\u00d7{p.mesh_ny} | error | '
+              + ' | '.join(f'{nx}\u00d7{ny}' for nx, ny in fine) + ' |')
+    lines = [header, '|---|---|---|---|' + '---|' * len(fine)]
+    for i, r in enumerate(result['table3']):
+        lines.append(f"| {r['tension_kgf']:.0f} kgf | {r['paper']:.1f} | {r['k_crit']:.1f} | "
+                     f"{_pct(r['rel_error'])} | "
+                     + ' | '.join(f'{ks[i]:.1f}' for ks in fine.values()) + ' |')
+    return '\n\n'.join([table2, eq62, '\n'.join(lines)])
+
+
+def k_crit_on_meshes(params: StripParameters, tensions_n, meshes=README_MESHES) -> dict:
+    """K_crit [N/m] at each tension on each (nx, ny) mesh (mesh convergence)."""
+    import dataclasses
+    out = {}
+    for nx, ny in meshes:
+        model = build_fe_model(dataclasses.replace(params, mesh_nx=nx, mesh_ny=ny))
+        out[(nx, ny)] = [k_crit_equal(dc_gain(model, t)) for t in tensions_n]
+    return out
