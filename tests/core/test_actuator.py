@@ -59,7 +59,7 @@ def test_k_crit_true_is_k_crit_minus_k_neg():
     k_ideal = stability.k_crit(model, t)
     k_true = stability.k_crit(model, t, extra_stiffness_n_per_m=-k_neg)
     assert k_true == pytest.approx(k_ideal - k_neg, rel=1e-9)
-    assert k_true == pytest.approx(2499.7 - 563.3, abs=1.0)  # about 23 % lower
+    assert 0.2 < k_neg / k_ideal < 0.25  # the magnets take a fifth of the margin
 
 
 @pytest.mark.parametrize('kwargs', [dict(bias_current_a=-1.0), dict(bias_current_a=7.0),

@@ -1,8 +1,5 @@
 """FE model and modal analysis: analytic limits, then Table 2 of the paper."""
 
-import json
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -14,9 +11,30 @@ from strip_model.summary import TABLE2_MISPRINT, paper_data
 TENSIONS_KGF = (600, 800, 1300)
 
 
-def test_packaged_paper_data_matches_test_data(paper):
+def test_packaged_paper_data_is_the_tests_copy_and_consistent_with_the_paper(paper):
+    """The package ships the tests' transcription; the transcription holds together as
+    the paper does (a mistyped digit breaks one of these)."""
     assert paper_data() == paper
-    assert json.loads((Path(__file__).parents[1] / 'data' / 'paper-data.json').read_text())
+    t1 = paper['table1_fe_model']
+    # 600 Shell63 elements on a 20 x 30 grid have 21 x 31 = 651 nodes; the two clamped
+    # roller rows (2 x 21 nodes) leave 609 nodes of 6 DOF
+    assert (t1['elements'], t1['nodes']) == (20 * 30, 21 * 31)
+    assert t1['total_dof'] == 6 * (t1['nodes'] - 2 * 21)
+    p = StripParameters()
+    assert (p.width_m, p.length_m, p.thickness_m) == (t1['width_m'], t1['length_m'],
+                                                      t1['thickness_m'])
+    assert (p.mesh_nx, p.mesh_ny) == (20, 30)
+    # eq. (62): a reciprocal (symmetric) matrix, mirror-symmetric like the actuator row
+    g62 = np.asarray(paper['eq62_dc_gain_600_kgf_m_per_n'])
+    np.testing.assert_array_equal(g62, g62.T)
+    np.testing.assert_array_equal(g62, g62[::-1, ::-1])
+    # Table 2 ascending in each column and rising with tension row by row; Table 3 rising
+    table2 = paper['table2_natural_frequencies_hz']
+    columns = [np.asarray(table2[f'{t}_kgf']) for t in TENSIONS_KGF]
+    assert all(np.all(np.diff(c) > 0) for c in columns)
+    assert np.all(columns[2] > columns[1]) and np.all(columns[1] >= columns[0])
+    calc = paper['table3_kppf_at_instability']['calculation_5_to_20_hz']
+    assert calc['600_kgf'] < calc['800_kgf'] < calc['1300_kgf']
 
 
 def test_tensioned_string_limit():

@@ -26,7 +26,6 @@ def test_limit_is_the_core_k_crit_rounded_down_and_cached(limits):
     lim = limits.limit(params, T600)
     assert lim.tension_n <= T600 < lim.tension_n + limits.resolution_n
     assert lim.k_crit == pytest.approx(k_crit(build_fe_model(params), lim.tension_n), rel=1e-12)
-    assert lim.k_crit == pytest.approx(2499.7, rel=2e-3)  # paper 2491.5 (Table 3)
     assert lim.k_crit <= k_crit(build_fe_model(params), T600)  # conservative
     assert limits.limit(params, T600 + 0.5 * (lim.tension_n + 10 - T600)) is lim
     np.testing.assert_allclose(lim.g, lim.g.T)
@@ -35,10 +34,16 @@ def test_limit_is_the_core_k_crit_rounded_down_and_cached(limits):
 
 
 def test_initial_gain_is_safe_for_the_lowest_tension(limits):
+    """Before any tension the gain is 0.8 K_crit at tension_min_n (600 kgf), the FE
+    model's limit at the 10 N grid tension below it: safe, and at most 10 N too low."""
     sched = GainSchedule(limits=limits)
     assert math.isnan(sched.tension_n)
-    assert sched.k_applied == pytest.approx(0.8 * limits.limit(StripParameters(), T600).k_crit)
-    assert sched.k_applied == pytest.approx(1999.8, rel=2e-3)  # 0.8 x 2499.7
+    model = build_fe_model(StripParameters())
+    t_min = ScheduleSettings().tension_min_n
+    assert t_min == T600
+    grid = math.floor(t_min / 10.0) * 10.0
+    assert sched.k_applied == pytest.approx(0.8 * k_crit(model, grid), rel=1e-9)
+    assert 0.8 * k_crit(model, t_min - 10.0) <= sched.k_applied <= 0.8 * k_crit(model, t_min)
 
 
 def test_fall_at_once_rise_rate_limited(limits):
@@ -110,14 +115,23 @@ def test_coil_change_reschedules(limits):
     sched.update_tension(T800, 0.0)
     sched.advance(100.0)
     before = sched.k_applied
+    # a thinner, narrower coil lowers the limit at 800 kgf (3265 -> 3031 N/m): at once
     thin = sched.coil_params(1.1, 0.6e-3)
     sched.set_params(thin)
     expected = 0.8 * k_crit(build_fe_model(thin), sched.limit.tension_n)
+    assert expected < 0.95 * before
     assert sched.k_target == pytest.approx(expected, rel=1e-9)
-    if expected < before:
-        assert sched.k_applied == pytest.approx(expected)
-    else:
-        assert sched.k_applied == before  # a rise waits for the ramp
+    assert sched.k_applied == pytest.approx(expected, rel=1e-9)
+    # a thicker one raises it (3484 N/m): the gain waits for the rate-limited rise
+    low = sched.k_applied
+    thick = sched.coil_params(1.1, 1.2e-3)
+    sched.set_params(thick)
+    raised = 0.8 * k_crit(build_fe_model(thick), sched.limit.tension_n)
+    assert raised > 1.1 * low
+    assert sched.k_target == pytest.approx(raised, rel=1e-9)
+    assert sched.k_applied == pytest.approx(low, rel=1e-9)
+    sched.advance(100.0)
+    assert sched.k_applied == pytest.approx(raised, rel=1e-9)
     for bad in ((math.nan, 0.8e-3), (1.2, -1.0), (0.9, 0.8e-3)):  # 0.9 m: magnets off strip
         with pytest.raises(ValueError):
             sched.coil_params(*bad)

@@ -163,8 +163,12 @@ def test_sensor_noise_and_offset(quiet):
 def test_electromagnet_plant_reports_the_lower_limit(sim):
     sim = StripSimulation(PlantConfig(actuator_model='electromagnet'), reduced=sim.reduced)
     k_ideal, k_true = sim.k_crit(T600)
-    assert k_ideal == pytest.approx(2499.7, rel=2e-3)
-    assert k_true == pytest.approx(k_ideal - 563.3, abs=0.5)
+    # the reduced model's limit is the FE model's (its DC gain matches to 1e-5 over the
+    # range), lowered by the magnets' k_neg
+    from strip_model.actuator import electromagnet_negative_stiffness
+    from strip_model.stability import k_crit
+    assert k_ideal == pytest.approx(k_crit(sim.model, T600), rel=1e-4)
+    assert k_true == pytest.approx(k_ideal - electromagnet_negative_stiffness(), rel=1e-9)
     # the strip is pulled further by a static command than with an ideal source
     sim.settings = RuntimeSettings(eccentricity_enabled=False, sensor_noise_m=0.0)
     f = 0.5

@@ -14,10 +14,12 @@ def model():
     return build_fe_model(StripParameters())
 
 
-def test_eq62_within_two_percent(model, paper):
+def test_eq62_every_entry_within_the_readme_s_0_87_percent(model, paper):
     g62 = np.asarray(paper['eq62_dc_gain_600_kgf_m_per_n'])
     g = dc_gain(model, kgf_to_n(600))
-    np.testing.assert_allclose(g, g62, rtol=0.02)
+    err = np.abs(g - g62) / g62
+    assert round(100 * err.max(), 2) <= 0.87  # README: "every entry within 0.87 %"
+    assert round(100 * err[~np.eye(5, dtype=bool)].max(), 2) <= 0.24  # off-diagonal
     np.testing.assert_allclose(g, g.T, rtol=1e-12)
     assert np.all(np.linalg.eigvalsh(g) > 0)
     np.testing.assert_allclose(g, g[::-1, ::-1], rtol=1e-6)  # symmetric layout

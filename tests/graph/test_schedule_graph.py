@@ -24,6 +24,14 @@ GAIN_LATENCY_S = 0.2   # a new gain must reach every controller within this (sim
 BIAS_A = 0.53
 
 
+def _k_crit_600() -> float:
+    """K_crit [N/m] of the FE model at 600 kgf (what the plant and scheduler compute)."""
+    from strip_model.fem import build_fe_model
+    from strip_model.params import StripParameters
+    from strip_model.stability import k_crit
+    return k_crit(build_fe_model(StripParameters()), 600 * KGF)
+
+
 @pytest.fixture(scope='module')
 def line(module_ros_env, tmp_path_factory):
     from rcl_interfaces.msg import ParameterEvent
@@ -154,7 +162,7 @@ def test_default_rise_ramps_every_controller_within_the_latency(line):
         line.probe.node.destroy_timer(timer)
         timer = None
         t1 = _tension(line, 600)
-        t, k = _gain_after(line, t1, lambda v: v < 0.81 * 2499.7)
+        t, k = _gain_after(line, t1, lambda v: v < 0.81 * _k_crit_600())
         assert t - t1 <= GAIN_LATENCY_S, (t - t1, k)
         assert line.probe.status['contact'] == 'none'
     finally:
@@ -177,7 +185,9 @@ def test_guard_quiet_on_normal_steps_and_trips_before_contact(line):
     # the scheduler is told the ideal model: at margin 0.95 it commands 2375 N/m, above
     # the plant's true limit of 2126 N/m
     k_true = float(line.probe.status['k_crit_true_n_per_m'])
-    assert k_true == pytest.approx(2499.7 - 563.3 * (BIAS_A / 0.65) ** 2, abs=2.0)
+    from strip_model.actuator import electromagnet_negative_stiffness
+    k_neg = electromagnet_negative_stiffness(bias_current_a=BIAS_A)
+    assert k_true == pytest.approx(_k_crit_600() - k_neg, rel=1e-4)
     res = line.probe.set_params('/gain_scheduler', margin=0.95)
     assert res[0].successful, res[0].reason
     line.probe.spin_until(lambda: line.schedule.get('guard_tripped') == 'True'

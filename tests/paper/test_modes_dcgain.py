@@ -75,11 +75,11 @@ def test_fig5_shapes_are_the_core_modes_clamped_at_the_rollers(modes_result):
     np.testing.assert_allclose(fe.outputs @ vectors, sensors, rtol=1e-12)
 
 
-def test_eq62_entries_within_two_percent(dc_result, paper):
+def test_eq62_entries_within_the_readme_s_0_87_percent(dc_result, paper):
     g62 = np.array(paper['eq62_dc_gain_600_kgf_m_per_n'])
     g = np.array(dc_result['g_m_per_n'])
-    np.testing.assert_allclose(g, g62, rtol=0.02)
-    assert dc_result['eq62']['max_abs_rel_error'] < 0.02
+    assert round(100 * np.abs(g / g62 - 1).max(), 2) <= 0.87
+    assert round(100 * dc_result['eq62']['max_abs_rel_error'], 2) <= 0.87
     np.testing.assert_allclose(g, g.T, rtol=1e-12)
     # The paper's own g gives its K_crit to the rounding of its 4 digits.
     assert dc_result['eq62']['k_crit_of_paper_g'] == pytest.approx(2491.5, rel=1e-3)
