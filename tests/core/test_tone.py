@@ -10,7 +10,7 @@ import pytest
 from strip_model.control import (ChannelController, ChannelSettings, ToneRejector,
                                  ToneSettings, roll_tone_frequency_hz)
 from strip_model.params import kgf_to_n
-from strip_model.schedule import InstabilityGuard
+from strip_model.guard import InstabilityGuard
 from strip_model.simulation import PlantConfig, RuntimeSettings, StripSimulation
 from strip_model.tuning import BandSettings, BroadbandTuner, tone_path_settings, tone_stability
 
