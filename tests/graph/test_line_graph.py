@@ -14,7 +14,7 @@ from conftest import Graph, sine_amplitude
 pytestmark = [pytest.mark.ros, pytest.mark.graph]
 
 T600 = 600 * 9.80665
-RATIO_TOLERANCE = 0.05  # measured amplitude ratio may exceed the predicted one by this
+RATIO_TOLERANCE = 0.02  # measured amplitude ratio within this of the predicted one
 CROSSBOW_TIME_S = 8.0   # the flatness loop (k_int 5000 N/(m s)) removes 95 % within this
 K_INT_FLATNESS = 5000.0
 
@@ -103,22 +103,28 @@ def test_ppf_at_0_8_kcrit_damps_the_5_hz_vibration_as_the_model_predicts(line):
     measured = on / off
     print(f'5 Hz amplitude ratio on/off at 0.8 K_crit = {0.8 * kc:.0f} N/m: measured '
           f'{np.round(measured, 3)}, model {np.round(ratio, 3)}')
-    assert np.all(measured <= ratio + RATIO_TOLERANCE), (measured, ratio)
+    assert np.all(np.abs(measured - ratio) <= RATIO_TOLERANCE), (measured, ratio)
     line.assert_alive()
 
 
 def test_loop_is_bounded_at_0_95_and_grows_at_1_05_kcrit(line):
     kc = _kc(line)
+    _plant(line, **{'eccentricity.enabled': True, 'crossbow.enabled': False})
     _control(line, 0.0, 0.0)
     _restart(line)
     line.probe.run_for(1.0)
     _control(line, 0.95 * kc, 0.0)
-    t, z = line.probe.run_for(6.0)
-    peak = np.abs(z).max(axis=1)
-    early, late = peak[(t - t[0]) < 2.0].max(), peak[(t - t[0]) > 4.0].max()
-    assert late < 1.5 * early, (early, late)
+    t, z = line.probe.run_for(4.0)
+    t_late, z_late = line.probe.clean_window(2.0)
+    early, late = np.abs(z[(t - t[0]) < 2.0]).max(), np.abs(z_late).max()
+    # bounded: no growth beyond the 5 Hz response the model predicts at this gain
+    on = sine_amplitude(t_late, z_late, 5.0)
+    ratio, open_loop = predicted_ratio(0.95 * kc)
+    print(f'0.95 K_crit: peak {early * 1e6:.1f} um in 0-2 s, {late * 1e6:.1f} um in 4-6 s; '
+          f'5 Hz ratio to open loop {np.round(on / open_loop, 3)}, model {np.round(ratio, 3)}')
+    assert late <= 1.1 * early, (early, late)
+    np.testing.assert_allclose(on / open_loop, ratio, rtol=0, atol=RATIO_TOLERANCE)
     assert line.probe.status['contact'] == 'none'
-    print(f'0.95 K_crit: peak {early * 1e6:.1f} um in 0-2 s, {late * 1e6:.1f} um in 4-6 s')
     _control(line, 1.05 * kc, 0.0)
     t, z = line.probe.run_for(7.0)
     drift = _window_means(t, z)  # the unstable mode is a slow divergence (real root)
