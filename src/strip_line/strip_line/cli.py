@@ -5,6 +5,7 @@
     strip-line check-scenario FILE
     strip-line param list|get|set|dump NODE [NAME [VALUE]]    (strip_line/ros_tools.py)
     strip-line echo TOPIC [--rate HZ] [--count N] [--once]
+    strip-line monitor [--rate HZ] [--once]                   (strip_line/terminal_monitor.py)
 
 Every node is its own process (``.venv/bin/<executable> --ros-args --params-file
 <generated yaml> -r __node:=<name>``) in its own process group.  The run ends when the
@@ -66,6 +67,14 @@ def _parser() -> argparse.ArgumentParser:
     chk = sub.add_parser('check-scenario', help='validate a scenario file')
     chk.add_argument('file')
     ros_tools.add_parsers(sub)
+    mon = sub.add_parser('monitor', help='live terminal view of a running line (line status '
+                         'and diagnostics topics only; strip_line/terminal_monitor.py)')
+    mon.add_argument('--rate', type=float, default=4.0, metavar='HZ',
+                     help='redraws a second (default 4)')
+    mon.add_argument('--once', action='store_true',
+                     help='print one view as soon as the line status arrives, then exit')
+    mon.add_argument('--timeout', type=float, default=30.0, metavar='S',
+                     help='with --once: give up after S seconds without a line status')
     return ap
 
 
@@ -73,6 +82,9 @@ def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     if args.command in ('param', 'echo'):
         return ros_tools.main(args)
+    if args.command == 'monitor':
+        from .terminal_monitor import run as run_monitor
+        return run_monitor(args)
     try:
         if args.command == 'check-scenario':
             sc = load_scenario(args.file)
