@@ -34,7 +34,7 @@ time has passed 12 s, then gets Ctrl-C; the reference run without clients runs S
 same events, to its end.  Results are compared over [STEADY_FROM_S, STEADY_TO_S]."""
 GRAPH_TOPICS = ('/strip/gaps', '/strip/force_command', '/strip/force_applied',
                 '/strip/displacement_true', '/strip/tension', '/strip/plant_status',
-                '/strip/schedule', '/diagnostics', '/clock')
+                '/strip/schedule', '/diagnostics', '/clock', '/strip/line_status')
 STEADY_FROM_S, STEADY_TO_S = 5.0, 11.5
 """Simulated time after which the gain schedule has settled (K_PPF ramps up in ~2 s)."""
 
