@@ -67,7 +67,7 @@ class FoxgloveClient:
         self.channels: dict[int, dict] = {}
         self.subscriptions: dict[int, int] = {}  # subscription id -> channel id
         self.messages: list[tuple[str, int, bytes]] = []  # (topic, log time, payload)
-        self.other_binary: list[int] = []  # opcodes of non-data binary messages
+        self.other_binary: list[bytes] = []  # non-data binary messages (time, states)
         self.json: list[dict] = []
         self._stop = threading.Event()
         self._thread = None
@@ -91,7 +91,7 @@ class FoxgloveClient:
             if cid is not None:
                 self.messages.append((self.channels[cid]['topic'], log_time, frame[13:]))
         else:
-            self.other_binary.append(frame[0])
+            self.other_binary.append(bytes(frame))
 
     def pump(self, seconds: float) -> None:
         end = time.monotonic() + seconds

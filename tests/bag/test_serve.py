@@ -105,4 +105,72 @@ def test_serve_sample_sends_every_message_in_order_with_its_original_time(tmp_pa
     store = typestore_for(gaps['schemaName'], gaps['schema'])
     first = next(d for _, topic, d in received if topic == '/strip/gaps')
     assert list(store.deserialize_cdr(first, gaps['schemaName']).name)[0] == 'gap_1'
-    assert 0x02 in client.other_binary  # the server's time messages
+    assert any(f[0] == 0x02 for f in client.other_binary)  # the server's time messages
+
+
+def _playback_request(command: int, speed: float, seek_ns, request_id: str) -> bytes:
+    """Client binary message 0x03: command (0 play, 1 pause), speed (f32), had_seek,
+    seek time (u64 ns), request id (u32 length + text)."""
+    import struct
+    rid = request_id.encode()
+    return struct.pack('<BBfBQI', 0x03, command, speed, seek_ns is not None,
+                       seek_ns or 0, len(rid)) + rid
+
+
+def _playback_states(client) -> list[tuple]:
+    """Server binary message 0x05: (status 0 playing/1 paused/3 ended, current time,
+    speed, did_seek, request id)."""
+    import struct
+    out = []
+    for frame in client.other_binary:
+        if frame[0] == 0x05:
+            status, now, speed, did_seek, n = struct.unpack_from('<BQfBI', frame, 1)
+            out.append((status, now, round(speed, 3), bool(did_seek),
+                        frame[19:19 + n].decode()))
+    return out
+
+
+def test_serve_play_pause_seek_and_speed_through_the_protocol():
+    """Foxglove's playback controls as a client sends them: paused until play; a seek
+    with play at 2x sends from the seek time on with did_seek; pause stops the data."""
+    topic = '/strip/gaps'
+    bag = sorted((m for m in iter_bag(open_bag(SAMPLE), {topic})), key=lambda m: m.log_time)
+    port = free_port()
+    proc = subprocess.Popen([STRIP_BAG, 'serve', str(SAMPLE), '--port', str(port), '--topics',
+                             topic, '--backlog', '100000'], stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    try:
+        deadline = time.monotonic() + 30
+        while True:
+            try:
+                client = FoxgloveClient(f'ws://127.0.0.1:{port}')
+                break
+            except OSError:
+                assert proc.poll() is None and time.monotonic() < deadline
+                time.sleep(0.2)
+        client.wait_for_topics([topic])
+        client.subscribe()
+        client.pump(1.0)
+        assert client.messages == []  # paused until a client presses play
+        seek = bag[len(bag) // 2].log_time
+        client.ws.send(_playback_request(0, 2.0, seek, 'play-1'))
+        client.pump(1.5)
+        states = _playback_states(client)
+        assert states and states[0][0] == 0 and states[0][2:] == (2.0, True, 'play-1')
+        assert abs(states[0][1] - seek) < 50_000_000
+        times = [t for _, t, _ in client.messages]
+        assert times and times[0] >= seek and times == sorted(times)
+        expected = [m.log_time for m in bag if m.log_time >= seek][:len(times)]
+        assert times == expected  # every message from the seek time on, none skipped
+        # 1.5 s of wall time at 2x is about 3 s of recording
+        assert 1.5e9 < times[-1] - seek < 4.5e9
+        client.ws.send(_playback_request(1, 2.0, None, 'pause-1'))
+        client.pump(0.5)
+        n = len(client.messages)
+        client.pump(1.0)
+        assert len(client.messages) == n  # paused: nothing more
+        assert _playback_states(client)[-1][0] == 1
+        client.close()
+    finally:
+        proc.terminate()
+        proc.communicate(timeout=20)
