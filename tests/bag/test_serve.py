@@ -1,5 +1,6 @@
 """`strip-bag serve`: a recording served over the Foxglove protocol, and its player."""
 
+import shutil
 import subprocess
 import sys
 import time
@@ -171,6 +172,46 @@ def test_serve_play_pause_seek_and_speed_through_the_protocol():
         assert len(client.messages) == n  # paused: nothing more
         assert _playback_states(client)[-1][0] == 1
         client.close()
+    finally:
+        proc.terminate()
+        proc.communicate(timeout=20)
+
+
+def test_a_non_loopback_address_is_refused_unless_allowed_and_then_warned_about():
+    from strip_bag.foxglove_server import ServerConfigError, ServerOptions, check_options
+    assert check_options(ServerOptions()) == []
+    assert check_options(ServerOptions(host='localhost')) == []
+    with pytest.raises(ServerConfigError, match='refusing to listen on 0.0.0.0'):
+        check_options(ServerOptions(host='0.0.0.0'))
+    (warning,) = check_options(ServerOptions(host='0.0.0.0', allow_remote=True))
+    assert 'sees every topic' in warning and 'not encrypted' in warning
+    with pytest.raises(ServerConfigError, match='both a certificate and its key'):
+        check_options(ServerOptions(tls_cert='cert.pem'))
+    run = subprocess.run([STRIP_BAG, 'serve', str(SAMPLE), '--host', '0.0.0.0'],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 2 and 'refusing to listen on 0.0.0.0' in run.stderr
+
+
+@pytest.mark.skipif(shutil.which('openssl') is None, reason='needs openssl for a certificate')
+def test_with_a_certificate_the_server_speaks_tls_only(tmp_path):
+    import ssl
+    cert, key = tmp_path / 'cert.pem', tmp_path / 'key.pem'
+    subprocess.run(['openssl', 'req', '-x509', '-newkey', 'rsa:2048', '-nodes', '-keyout',
+                    str(key), '-out', str(cert), '-days', '1', '-subj', '/CN=localhost',
+                    '-addext', 'subjectAltName=IP:127.0.0.1'], check=True, capture_output=True)
+    port = free_port()
+    proc = subprocess.Popen([STRIP_BAG, 'serve', str(SAMPLE), '--port', str(port),
+                             '--tls-cert', str(cert), '--tls-key', str(key)],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        assert 'wss://127.0.0.1' in proc.stdout.readline()
+        from websockets.sync.client import connect
+        context = ssl.create_default_context(cafile=str(cert))
+        with connect(f'wss://127.0.0.1:{port}', subprotocols=['foxglove.sdk.v1'],
+                     ssl=context, open_timeout=10) as ws:
+            assert '"serverInfo"' in ws.recv(timeout=10)
+        with pytest.raises(Exception):  # noqa: B017 - plain ws:// is not answered
+            FoxgloveClient(f'ws://127.0.0.1:{port}', timeout_s=3)
     finally:
         proc.terminate()
         proc.communicate(timeout=20)

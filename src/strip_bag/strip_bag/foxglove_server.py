@@ -80,8 +80,9 @@ def check_options(options: ServerOptions) -> list[str]:
         if not options.allow_remote:
             raise ServerConfigError(
                 f'refusing to listen on {options.host}: the Foxglove protocol has no '
-                'authentication, so the server binds to 127.0.0.1 unless you pass '
-                '--foxglove-allow-remote (and preferably a TLS certificate)')
+                'authentication, so the server binds to a loopback address unless '
+                'allowed explicitly (strip-line run --foxglove-allow-remote, strip-bag '
+                '--allow-remote), preferably with a TLS certificate')
         warnings.append(
             f'warning: the Foxglove server listens on {options.host}: anyone who reaches '
             'this port sees every topic' + (' and may set parameters' if options.parameters
