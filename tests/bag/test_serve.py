@@ -215,3 +215,21 @@ def test_with_a_certificate_the_server_speaks_tls_only(tmp_path):
     finally:
         proc.terminate()
         proc.communicate(timeout=20)
+
+
+def test_rate_limit_decimates_1khz_to_at_most_the_limit_per_topic():
+    import numpy as np
+
+    from strip_bag.foxglove_server import RateLimit
+    t = np.arange(0, 2_000_000_000, 1_000_000)  # 2 s at 1 kHz
+    limit = RateLimit(100.0)
+    passed = [int(x) for x in t if limit.allow('/strip/gaps', int(x))]
+    assert len(passed) == 200 and set(np.diff(passed)) == {10_000_000}  # every 10th
+    assert all(limit.allow('/strip/tension', int(x)) for x in t[::500])  # 2 Hz passes
+    jitter = t + np.random.default_rng(1).integers(-400_000, 400_000, len(t))
+    limit = RateLimit(100.0)
+    kept = [x for x in np.sort(jitter) if limit.allow('k', int(x))]
+    assert 190 <= len(kept) <= 201  # the average never exceeds the limit
+    assert np.diff(kept).min() >= 5_000_000  # no bursts
+    limit = RateLimit(0.0)
+    assert all(limit.allow('k', int(x)) for x in t[:100])
