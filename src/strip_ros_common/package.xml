@@ -3,11 +3,13 @@
 <package format="3">
   <name>strip_ros_common</name>
   <version>0.1.0</version>
-  <description>Shared ROS plumbing of the strip stabilizer graph: topic names, QoS profiles, parameter helpers, the node entry point.</description>
+  <description>Shared ROS plumbing of the strip stabilizer graph: topic names, QoS profiles, DiagnosticStatus key names, parameter declaration from the core schemas.</description>
   <maintainer email="dev@strip-stabilizer.invalid">Strip stabilizer developers</maintainer>
   <license>Apache-2.0</license>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>strip_model</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>

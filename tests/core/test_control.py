@@ -37,7 +37,7 @@ def test_dc_gain_equals_continuous(form):
 def test_sine_response_matches_the_transfer_function():
     """Steady sine response of the time-domain filter = H(e^{jwT}); near the continuous."""
     f = 7.0
-    ctrl = ChannelController(ChannelSettings(k_ppf=1.0, k_int=0.0, force_limit_n=1e5))
+    ctrl = ChannelController(ChannelSettings(k_ppf=1.0, k_int=0.0, force_limit_n=1000.0))
     t = np.arange(6000) * DT
     out = run(ctrl, 1e-3 * np.sin(2 * np.pi * f * t))
     tail = slice(3000, None)

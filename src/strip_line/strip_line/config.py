@@ -12,6 +12,10 @@ The file (YAML; the packaged default is strip_line/config/line.yaml) has two par
       gain_scheduler: {...}
       strip_scenario: {...}
 
+Every name and value under ``parameters`` is checked against the node kind's schema
+(:data:`SCHEMAS`): a misspelt name is refused with the nearest valid one, a bad value
+with its rule.
+
 A user file is merged over the packaged default (mappings merged key by key), so it
 only needs what it changes.  From it the launcher writes one ROS parameter file with an
 entry per node name.
@@ -26,12 +30,23 @@ from importlib import resources
 from pathlib import Path
 
 import yaml
+from strip_model.controller_schema import CONTROLLER_SCHEMA
+from strip_model.plant_schema import PLANT_SCHEMA
+from strip_model.scenario_schema import SCENARIO_SCHEMA
+from strip_model.scheduler_schema import SCHEDULER_SCHEMA
+from strip_model.schema import ParameterError
 
 CLOCKS = ('lockstep', 'realtime')
 ARRANGEMENTS = ('single', 'per_channel')
 ON_EXIT = ('stop', 'continue')
 NODE_KINDS = ('strip_sim', 'strip_ppf_controller', 'gain_scheduler', 'strip_scenario',
               'strip_status')
+SCHEMAS = {'strip_sim': PLANT_SCHEMA, 'strip_ppf_controller': CONTROLLER_SCHEMA,
+           'gain_scheduler': SCHEDULER_SCHEMA, 'strip_scenario': SCENARIO_SCHEMA}
+"""The parameter schema of each node kind (strip_model.*_schema); a kind without one is
+passed through unchecked."""
+ROS_PARAMETERS = ('use_sim_time',)
+"""Parameters every rclpy node declares itself."""
 LINE_KEYS = {
     'clock': (str, CLOCKS),
     'controllers': (str, ARRANGEMENTS),
@@ -176,12 +191,56 @@ def validate(cfg: dict, source: str) -> None:
                               f'{list(NODE_KINDS)})')
         if not isinstance(params[kind] or {}, dict):
             raise ConfigError(f'{source}: parameters.{kind} must be a mapping')
+        check_parameters(kind, flatten(params[kind] or {}), source)
+
+
+def check_parameters(kind: str, values: dict, source: str) -> None:
+    """Refuse a misspelt name (naming the nearest valid one) or a bad value of a node kind."""
+    schema = SCHEMAS.get(kind)
+    if schema is None:
+        return
+    for name, value in values.items():
+        if name in ROS_PARAMETERS:
+            continue
+        if name not in schema:
+            raise ConfigError(f'{source}: parameters.{kind}.{name}: '
+                              f'{schema.unknown_message(name)}')
+        try:
+            schema.check(name, value)
+        except ParameterError as exc:
+            hint = ''
+            if isinstance(value, str) and schema[name].item_type in ('int', 'float'):
+                hint = (' (YAML 1.1 reads a number such as 1e6 without a decimal point as '
+                        'text: write 1.0e6)')
+            raise ConfigError(f'{source}: parameters.{kind}: {exc}{hint}') from None
+    try:
+        schema.validate({k: v for k, v in values.items() if k not in ROS_PARAMETERS})
+    except ParameterError as exc:
+        raise ConfigError(f'{source}: parameters.{kind}: {exc}') from None
+
+
+def _typed(kind: str, params: dict) -> dict:
+    """Whole numbers given for double parameters as floats (ROS refuses an int for a
+    double parameter)."""
+    schema = SCHEMAS.get(kind)
+    if schema is None:
+        return dict(params)
+    out = {}
+    for name, value in params.items():
+        if name in schema and schema[name].item_type == 'float':
+            if isinstance(value, int) and not isinstance(value, bool):
+                value = float(value)
+            elif isinstance(value, list):
+                value = [float(v) if isinstance(v, int) and not isinstance(v, bool) else v
+                         for v in value]
+        out[name] = value
+    return out
 
 
 def node_specs(cfg: dict, clock: str, scenario_file: str) -> list[NodeSpec]:
     """The processes of the line, in start order (plant, controllers, scheduler, scenario)."""
     line = cfg['line']
-    params = {k: flatten(v or {}) for k, v in (cfg.get('parameters') or {}).items()}
+    params = {k: _typed(k, flatten(v or {})) for k, v in (cfg.get('parameters') or {}).items()}
     sim_time = True  # in both clocks the plant's /clock drives every other node
     channels = list(line.get('channels', [1, 2, 3, 4, 5]))
     plant = dict(params.get('strip_sim', {}), mode=clock, use_sim_time=False)

@@ -4,13 +4,16 @@
     vib=  9.7 um  faults: none                               (one line on the screen)
 
 Sources: /strip/plant_status (simulated time, tension, K_crit ideal and true, vibration
-RMS, plant faults), /diagnostics (controller channels' ``k_ppf``, the scheduler's
-K_crit, every WARN/ERROR).  :func:`format_status` is ROS-free.
+RMS, plant faults), /strip/schedule and the scheduler's status on /diagnostics (its
+K_crit), the controller channels' ``k_ppf`` on /diagnostics and every WARN/ERROR.  Key
+names come from strip_ros_common.status_keys.  :func:`format_status` is ROS-free.
 """
 
 from __future__ import annotations
 
 import time
+
+from strip_ros_common.status_keys import Controller, Plant, Scheduler, is_scheduler_status
 
 LEVEL_NAMES = {0: 'OK', 1: 'WARN', 2: 'ERROR', 3: 'STALE'}
 
@@ -35,9 +38,9 @@ def format_status(plant: dict | None, k_ppf: list, k_crit_scheduler: float | Non
     if not plant:
         head = 'waiting for the plant'
     else:
-        rf = _f(plant, 'realtime_factor')
-        head = (f"t={_f(plant, 'sim_time_s'):7.1f} s  x{rf:.1f}  "
-                f"T={_f(plant, 'tension_kgf'):5.0f} kgf")
+        rf = _f(plant, Plant.REALTIME_FACTOR)
+        head = (f't={_f(plant, Plant.SIM_TIME_S):7.1f} s  x{rf:.1f}  '
+                f'T={_f(plant, Plant.TENSION_KGF):5.0f} kgf')
     if k_ppf:
         lo, hi = min(k_ppf), max(k_ppf)
         gain = f'K_PPF={lo:5.0f}' if hi - lo < 0.5 else f'K_PPF={lo:.0f}..{hi:.0f}'
@@ -45,10 +48,10 @@ def format_status(plant: dict | None, k_ppf: list, k_crit_scheduler: float | Non
         gain = 'K_PPF=  n/a'
     parts = [head, gain + ' N/m']
     if plant:
-        ideal, true = _f(plant, 'k_crit_ideal_n_per_m'), _f(plant, 'k_crit_true_n_per_m')
+        ideal, true = _f(plant, Plant.K_CRIT_IDEAL_N_PER_M), _f(plant, Plant.K_CRIT_TRUE_N_PER_M)
         kc = f'{k_crit_scheduler:.0f}' if k_crit_scheduler is not None else f'{ideal:.0f}'
         parts.append(f'K_crit={kc} (plant {true:.0f}) N/m')
-        parts.append(f"vib={_f(plant, 'vibration_rms_m') * 1e6:6.1f} um")
+        parts.append(f'vib={_f(plant, Plant.VIBRATION_RMS_M) * 1e6:6.1f} um')
     if len(faults) > 2:
         faults = faults[:2] + [f'+{len(faults) - 2} more']
     parts.append('faults: ' + ('; '.join(faults) if faults else 'none'))
@@ -81,7 +84,7 @@ class LineMonitor:
     def _on_schedule(self, msg) -> None:
         self.schedule = {kv.key: kv.value for kv in msg.values}
         try:
-            self.k_crit_scheduler = float(self.schedule['k_crit'])
+            self.k_crit_scheduler = float(self.schedule[Scheduler.K_CRIT])
         except (KeyError, ValueError):
             pass
 
@@ -93,19 +96,17 @@ class LineMonitor:
     def _on_diag(self, msg) -> None:
         for st in msg.status:
             values = {kv.key: kv.value for kv in st.values}
-            if 'k_ppf' in values:
+            if is_scheduler_status(st.hardware_id):
                 try:
-                    self.k_ppf[st.name] = float(values['k_ppf'])
+                    self.k_crit_scheduler = float(values[Scheduler.K_CRIT])
+                except (KeyError, ValueError):
+                    pass
+            elif Controller.K_PPF in values:
+                try:
+                    self.k_ppf[st.name] = float(values[Controller.K_PPF])
                 except ValueError:
                     pass
-            for key in ('k_crit_n_per_m', 'k_crit', 'k_crit_scheduled_n_per_m'):
-                if key in values and 'sched' in st.name:
-                    try:
-                        self.k_crit_scheduler = float(values[key])
-                    except ValueError:
-                        pass
-                    break
-            if st.name.startswith('strip_sim'):
+            if st.hardware_id == Plant.HARDWARE_ID:
                 continue  # the plant's own status comes from plant_status
             level = level_of(st)
             if level >= 1:

@@ -21,15 +21,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .schema import check_number
+
 
 def _number(name: str, value, low: float, high: float) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f'{name} must be a number, got {value!r}') from None
-    if not math.isfinite(value) or not low <= value <= high:
-        raise ValueError(f'{name} must be in [{low:g}, {high:g}], got {value!r}')
-    return value
+    return check_number(name, value, low, high)
 
 
 @dataclass(frozen=True)

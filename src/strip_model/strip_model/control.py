@@ -31,6 +31,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .controller_schema import CONTROLLER_SCHEMA
+from .schema import check_number
+
 PPF_FORMS = ('dc_matched', 'zoh', 'impulse_invariant', 'paper_eq65')
 INTEGRAL_FORMS = ('backward_euler', 'trapezoid', 'paper_eq66')
 
@@ -122,20 +125,12 @@ def displacement_from_gap(gap_m, nominal_gap_m: float):
     return nominal_gap_m - float(gap_m)
 
 
-def _finite_in(name: str, value, low: float, high: float, open_low: bool = False) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f'{name} must be a number, got {value!r}') from None
-    if not np.isfinite(value) or value > high or value < low or (open_low and value == low):
-        bracket = '(' if open_low else '['
-        raise ValueError(f'{name} must be in {bracket}{low:g}, {high:g}], got {value!r}')
-    return value
-
-
 @dataclass(frozen=True)
 class ChannelSettings:
     """Settings of one PPF + flatness channel (SI units; defaults from the paper).
+
+    The ranges are those of the controller node's parameters
+    (:data:`strip_model.controller_schema.CONTROLLER_SCHEMA`).
 
     ``k_ppf`` [N/m] (eq. 51, default 0.8 K_crit at 600 kgf), ``filter_frequency_hz``
     w_f / 2 pi [Hz] (5 Hz in section 5.2), ``filter_damping`` xi_f, ``k_int`` [N/(m s)]
@@ -167,16 +162,12 @@ class ChannelSettings:
 
     def validate(self) -> None:
         """Raise ValueError naming the first field out of its range."""
-        _finite_in('k_ppf [N/m]', self.k_ppf, 0.0, 1e6)
-        _finite_in('filter_frequency_hz [Hz]', self.filter_frequency_hz, 0.0, 1e4,
-                   open_low=True)
-        _finite_in('filter_damping', self.filter_damping, 0.0, 0.999, open_low=True)
-        _finite_in('k_int [N/(m s)]', self.k_int, 0.0, 1e6)
-        _finite_in('w_ref_m [m]', self.w_ref_m, -1.0, 1.0)
-        _finite_in('force_limit_n [N]', self.force_limit_n, 0.0, 1e5)
-        _finite_in('gain_transfer_time_s [s]', self.gain_transfer_time_s, 0.0, 100.0)
-        _finite_in('restart_interval_s [s]', self.restart_interval_s, 0.0, 100.0,
-                   open_low=True)
+        for name in ('k_ppf', 'filter_frequency_hz', 'filter_damping', 'k_int',
+                     'force_limit_n', 'gain_transfer_time_s'):
+            CONTROLLER_SCHEMA.check_field(name, getattr(self, name))
+        CONTROLLER_SCHEMA.by_field('w_ref_m').validate_item(self.w_ref_m, 'w_ref_m')
+        check_number('restart_interval_s', self.restart_interval_s, 0.0, 100.0,
+                     low_open=True, unit='s')
         if self.ppf_form not in CONTROLLER_PPF_FORMS:
             raise ValueError(f'ppf_form must be one of {CONTROLLER_PPF_FORMS}, '
                              f'got {self.ppf_form!r}')
@@ -349,8 +340,8 @@ class ChannelController:
 
 def roll_tone_frequency_hz(line_speed_m_s: float, roll_diameter_m: float) -> float:
     """Eccentricity frequency of a roll turning with the strip: f = v / (pi D) [Hz]."""
-    v = _finite_in('line speed [m/s]', line_speed_m_s, 0.0, 20.0)
-    d = _finite_in('roll diameter [m]', roll_diameter_m, 0.0, 5.0, open_low=True)
+    v = check_number('line speed [m/s]', line_speed_m_s, 0.0, 20.0)
+    d = check_number('roll diameter [m]', roll_diameter_m, 0.0, 5.0, low_open=True)
     return v / (math.pi * d)
 
 
@@ -396,12 +387,12 @@ class ToneSettings:
     def validate(self) -> None:
         if not isinstance(self.enabled, bool):
             raise ValueError(f'tone enabled must be true or false, got {self.enabled!r}')
-        _finite_in('tone rate_per_s [1/s]', self.rate_per_s, 0.0, 100.0, open_low=True)
-        _finite_in('tone washout_hz [Hz]', self.washout_hz, 0.0, 10.0, open_low=True)
-        _finite_in('tone force_limit_n [N]', self.force_limit_n, 0.0, 1e4)
-        _finite_in('tone default_gain_m_per_n [m/N]', self.default_gain_m_per_n, 0.0, 1.0,
-                   open_low=True)
-        _finite_in('tone default_phase_rad', self.default_phase_rad, -math.pi, math.pi)
+        check_number('tone rate_per_s [1/s]', self.rate_per_s, 0.0, 100.0, low_open=True)
+        check_number('tone washout_hz [Hz]', self.washout_hz, 0.0, 10.0, low_open=True)
+        check_number('tone force_limit_n [N]', self.force_limit_n, 0.0, 1e4)
+        check_number('tone default_gain_m_per_n [m/N]', self.default_gain_m_per_n, 0.0, 1.0,
+                   low_open=True)
+        check_number('tone default_phase_rad', self.default_phase_rad, -math.pi, math.pi)
         f, g, p = self.path_freqs_hz, self.path_gain_m_per_n, self.path_phase_rad
         if not len(f) == len(g) == len(p):
             raise ValueError('tone path tables must have equal lengths, got '
@@ -464,7 +455,7 @@ class ToneRejector:
 
     def set_frequency(self, frequency_hz) -> float:
         """Follow the tone frequency [Hz] (0 or None: unknown).  ValueError if invalid."""
-        f = 0.0 if frequency_hz is None else _finite_in(
+        f = 0.0 if frequency_hz is None else check_number(
             'tone frequency [Hz]', frequency_hz, 0.0, self.MAX_FREQUENCY_HZ)
         self.frequency_hz = f
         self._update_path()
@@ -521,9 +512,9 @@ class LineSpeedInput:
     rejected: int = 0
 
     def __post_init__(self) -> None:
-        _finite_in('roll diameter [m]', self.roll_diameter_m, 0.0, 5.0, open_low=True)
-        _finite_in('line speed max_m_s [m/s]', self.max_m_s, 0.0, 20.0, open_low=True)
-        _finite_in('line speed min_m_s [m/s]', self.min_m_s, 0.0, self.max_m_s)
+        check_number('roll diameter [m]', self.roll_diameter_m, 0.0, 5.0, low_open=True)
+        check_number('line speed max_m_s [m/s]', self.max_m_s, 0.0, 20.0, low_open=True)
+        check_number('line speed min_m_s [m/s]', self.min_m_s, 0.0, self.max_m_s)
 
     @property
     def frequency_hz(self) -> float:
@@ -535,7 +526,7 @@ class LineSpeedInput:
         """Take a reading [m/s]; returns the tone frequency [Hz].  ValueError (counted,
         the last valid speed kept) names the value and the range."""
         try:
-            value = _finite_in('line speed [m/s]', speed_m_s, self.min_m_s, self.max_m_s)
+            value = check_number('line speed [m/s]', speed_m_s, self.min_m_s, self.max_m_s)
         except ValueError as exc:
             self.rejected += 1
             kept = ('no speed yet' if self.speed_m_s is None

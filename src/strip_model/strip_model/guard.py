@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .schedule import _number
+from .scheduler_schema import SCHEDULER_SCHEMA
 
 
 @dataclass(frozen=True)
@@ -40,16 +40,9 @@ class GuardSettings:
     trip_gain_fraction: float = 0.25
 
     def __post_init__(self) -> None:
-        _number('window_s [s]', self.window_s, 0.0, 10.0, open_low=True)
-        _number('smoothing_s [s]', self.smoothing_s, 0.0, 10.0, open_low=True)
-        if not isinstance(self.growth_windows, int) or not 2 <= self.growth_windows <= 50:
-            raise ValueError(f'growth_windows must be an integer 2-50, got '
-                             f'{self.growth_windows!r}')
-        _number('min_window_growth', self.min_window_growth, 1.0, 100.0, open_low=True)
-        _number('growth_factor', self.growth_factor, 1.0, 1e3, open_low=True)
-        _number('floor_m [m]', self.floor_m, 0.0, 1.0)
-        _number('excursion_limit_m [m]', self.excursion_limit_m, 0.0, 1.0, open_low=True)
-        _number('trip_gain_fraction', self.trip_gain_fraction, 0.0, 1.0)
+        for name in ('window_s', 'smoothing_s', 'growth_windows', 'min_window_growth',
+                     'growth_factor', 'floor_m', 'excursion_limit_m', 'trip_gain_fraction'):
+            SCHEDULER_SCHEMA.check_field(name, getattr(self, name))
 
 
 @dataclass

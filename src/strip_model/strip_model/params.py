@@ -17,6 +17,20 @@ KGF_TO_N = 9.80665
 PRESTRESS_MODELS = ('poisson_restrained', 'uniaxial', 'plane_stress')
 """In-plane prestress models (see :mod:`strip_model.prestress`)."""
 
+TENSION_RANGE_N = (1.0, 2.0e5)
+"""Tensions the model accepts [N] (0.1 to 20394 kgf); every tension check uses it."""
+
+LINE_WIDTH_RANGE_M = (0.6, 2.0)
+"""Coil widths the line takes [m].  With the magnets fixed at +-0.5 m from the centreline
+(the paper's layout) a coil must also cover them, at least FIXED_LAYOUT_MIN_WIDTH_M; with
+carriages (strip_model.carriages) their travel decides."""
+
+FIXED_LAYOUT_MIN_WIDTH_M = 1.05
+"""Narrowest strip for the fixed magnet layout [m]: the outer pairs 2.5 cm inside the edge."""
+
+LINE_THICKNESS_RANGE_M = (1e-4, 5e-3)
+"""Coil thicknesses the line takes [m] (0.1 to 5 mm; a galvanizing line runs 0.2-3 mm)."""
+
 
 def kgf_to_n(value_kgf: float) -> float:
     """Convert kilogram-force to newtons."""
@@ -115,14 +129,16 @@ class StripParameters:
                              f'(0 < y < length_m = {self.length_m:g} m)')
 
 
-def validate_tension(tension_n: float, low_n: float = 1.0, high_n: float = 2.0e5) -> float:
+def validate_tension(tension_n: float, low_n: float = TENSION_RANGE_N[0],
+                     high_n: float = TENSION_RANGE_N[1]) -> float:
     """Return tension_n as float, or raise ValueError if it is not finite and in range [N]."""
     try:
         value = float(tension_n)
     except (TypeError, ValueError):
         raise ValueError(f'tension must be a number in N, got {tension_n!r}') from None
     if not _finite(value) or not low_n <= value <= high_n:
-        raise ValueError(f'tension {tension_n!r} N is outside [{low_n:g}, {high_n:g}] N')
+        raise ValueError(f'tension {tension_n!r} N is outside [{low_n:g}, {high_n:g}] N '
+                         f'({n_to_kgf(low_n):.4g} to {n_to_kgf(high_n):.5g} kgf)')
     return value
 
 

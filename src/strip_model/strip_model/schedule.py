@@ -41,19 +41,9 @@ import numpy as np
 
 from .fem import build_fe_model
 from .params import StripParameters, kgf_to_n
+from .scheduler_schema import SCHEDULER_SCHEMA
+from .schema import check_number
 from .stability import dc_gain, k_crit_equal
-
-
-def _number(name: str, value, low: float = -math.inf, high: float = math.inf,
-            open_low: bool = False) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f'{name} must be a number, got {value!r}') from None
-    if not math.isfinite(value) or value < low or value > high or (open_low and value == low):
-        raise ValueError(f'{name} must be finite and in {"(" if open_low else "["}{low:g}, '
-                         f'{high:g}], got {value!r}')
-    return value
 
 
 @dataclass(frozen=True)
@@ -78,8 +68,8 @@ class StabilityLimits:
 
     def __init__(self, tension_resolution_n: float = 10.0, cache_size: int = 1024,
                  calibration=None):
-        self.resolution_n = _number('tension_resolution_n', tension_resolution_n, 0.0, 1e4,
-                                    open_low=True)
+        self.resolution_n = SCHEDULER_SCHEMA.check('tension_resolution_n',
+                                                   tension_resolution_n)
         self._cache: OrderedDict = OrderedDict()
         self._size = int(cache_size)
         self._lock = threading.Lock()
@@ -160,16 +150,12 @@ class ScheduleSettings:
     tuning: str = 'broadband'
 
     def __post_init__(self) -> None:
-        _number('margin', self.margin, 0.0, 1.0, open_low=True)
-        _number('tension_min_n [N]', self.tension_min_n, 0.0, 2e5, open_low=True)
-        _number('tension_max_n [N]', self.tension_max_n, self.tension_min_n, 2e5,
-                open_low=True)
-        _number('rise_rate_n_per_m_s [N/m/s]', self.rise_rate_n_per_m_s, 0.0, 1e7,
-                open_low=True)
-        _number('rise_deadband_n [N]', self.rise_deadband_n, 0.0, 1e5)
-        _number('rise_hold_s [s]', self.rise_hold_s, 0.0, 3600.0)
-        _number('magnet_negative_stiffness_n_per_m [N/m]',
-                self.magnet_negative_stiffness_n_per_m, 0.0, 1e7)
+        for name in ('margin', 'tension_min_n', 'tension_max_n', 'rise_rate_n_per_m_s',
+                     'rise_deadband_n', 'rise_hold_s', 'magnet_negative_stiffness_n_per_m'):
+            SCHEDULER_SCHEMA.check_field(name, getattr(self, name))
+        if not self.tension_min_n < self.tension_max_n:
+            raise ValueError(f'tension_min_n = {self.tension_min_n!r} N must be below '
+                             f'tension_max_n = {self.tension_max_n!r} N')
         if self.tuning not in ('broadband', 'paper'):
             raise ValueError(f"tuning must be 'broadband' or 'paper', got {self.tuning!r}")
 
@@ -373,7 +359,7 @@ class GainSchedule:
         if tension_n is None:
             self.ceiling_n, self.ceiling_reason = None, ''
             return 'hold', math.nan
-        value = _number('ceiling tension [N]', tension_n, 0.0, 1e7)
+        value = check_number('ceiling tension', tension_n, 0.0, 1e7, unit='N')
         self.ceiling_n, self.ceiling_reason = value, reason
         grid = self.limits.grid(max(value, self.settings.tension_min_n))
         if grid < min(self.limit.tension_n, self._safe_tension_n) - 1e-9:
@@ -444,8 +430,8 @@ class GainSchedule:
         """Validated geometry of a new coil (raises ValueError with the reason).  With
         ``carriages`` the magnets follow the width (strip_model.carriages): the offsets
         of the new coil, or ValueError when a carriage cannot reach its place."""
-        width = _number('coil width_m [m]', width_m, 0.0, 10.0, open_low=True)
-        thick = _number('coil thickness_m [m]', thickness_m, 0.0, 0.05, open_low=True)
+        width = SCHEDULER_SCHEMA.check('width_m', width_m, 'coil width_m')
+        thick = SCHEDULER_SCHEMA.check('thickness_m', thickness_m, 'coil thickness_m')
         if self.carriages is None:
             return self.params.with_(width_m=width, thickness_m=thick)
         return self.params.with_(width_m=width, thickness_m=thick,
@@ -500,7 +486,7 @@ class GainSchedule:
 
     def advance(self, dt: float) -> float:
         """Ramp a rising gain by at most rise_rate * dt [s]; returns K applied [N/m]."""
-        dt = _number('dt [s]', dt, 0.0, 1e6)
+        dt = check_number('dt', dt, 0.0, 1e6, unit='s')
         if self.k_applied < self.k_target:
             self.k_applied = min(self.k_target,
                                  self.k_applied + self.settings.rise_rate_n_per_m_s * dt)
@@ -511,7 +497,7 @@ class GainSchedule:
 
     def set_cap(self, cap: float | None) -> float:
         """Bound the applied gain (guard trip) or clear the bound (None)."""
-        self.cap = None if cap is None else _number('cap [N/m]', cap, 0.0, 1e7)
+        self.cap = None if cap is None else check_number('cap', cap, 0.0, 1e7, unit='N/m')
         self.k_applied = self._cap(self.k_applied)
         return self.k_applied
 

@@ -45,6 +45,7 @@ from .fem import build_fe_model
 from .krylov import DEFAULT_BETA, ReducedStripModel, reduce
 from .params import StripParameters, kgf_to_n, validate_tension
 from .plant import DiscreteStripPlant
+from .plant_schema import PLANT_SCHEMA, TEST_FORCE_LIMIT_N
 
 EXTRA_INPUTS = ('eccentricity', 'air_knife', 'crossbow')
 
@@ -153,59 +154,24 @@ class RuntimeSettings:
     test_force_n: tuple = (0.0, 0.0, 0.0, 0.0, 0.0)
     test_force_ramp_s: float = 0.3
 
-    RANGES = {
-        'eccentricity_amplitude_n': (0.0, 200.0),
-        'eccentricity_frequency_hz': (0.01, 200.0),
-        'eccentricity_phase_rad': (-2 * math.pi, 2 * math.pi),
-        'air_knife_rms_n': (0.0, 100.0),
-        'crossbow_depth_m': (-0.01, 0.01),
-        'sensor_noise_m': (0.0, 1e-3),
-        'command_timeout_s': (1e-4, 10.0),
-        'tension_reading_scale': (0.1, 10.0),
-        'tension_reading_offset_n': (-1e5, 1e5),
-        'tension_reading_override_n': (0.0, 2e5),
-        'test_force_ramp_s': (0.0, 10.0),
-    }
-    TEST_FORCE_LIMIT_N = 20.0
+    TEST_FORCE_LIMIT_N = TEST_FORCE_LIMIT_N
     """Largest test force per actuator [N]: commissioning excites, it never holds the strip."""
 
     def validated(self, **changes) -> 'RuntimeSettings':
-        """A copy with ``changes`` applied; ValueError naming the first bad value."""
+        """A copy with ``changes`` applied; ValueError naming the first bad value.
+
+        The rules are the plant node's (:data:`strip_model.plant_schema.PLANT_SCHEMA`,
+        parameter ``a.b_c`` for the field ``a_b_c``).
+        """
         import dataclasses
         for name, value in changes.items():
             if name not in self.__dataclass_fields__:
                 raise ValueError(f'unknown plant setting {name!r}')
-            if name in self.RANGES:
-                lo, hi = self.RANGES[name]
-                if isinstance(value, bool) or not _finite(value) or not lo <= value <= hi:
-                    raise ValueError(f'{name} must be in [{lo:g}, {hi:g}], got {value!r}')
-            elif name.endswith('_enabled'):
-                if not isinstance(value, bool):
-                    raise ValueError(f'{name} must be true or false, got {value!r}')
-            elif name == 'air_knife_band_hz':
-                lo, hi = (tuple(value) + (None, None))[:2]
-                if not (_finite(lo) and _finite(hi) and 0 < lo < hi <= 200.0):
-                    raise ValueError(f'air_knife_band_hz must be [low, high] with '
-                                     f'0 < low < high <= 200 Hz, got {value!r}')
-                value = (float(lo), float(hi))
-            elif name == 'sensor_fault_channel':
-                if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 5:
-                    raise ValueError(f'sensor_fault_channel must be 0 (none) or a channel 1..5, '
-                                     f'got {value!r}')
-            elif name == 'sensor_offset_m':
-                value = tuple(value)
-                if len(value) != 5 or not all(_finite(v) and abs(v) <= 0.01 for v in value):
-                    raise ValueError('sensor_offset_m must be 5 finite values within '
-                                     f'+-0.01 m, got {value!r}')
-                value = tuple(float(v) for v in value)
-            elif name == 'test_force_n':
-                value = tuple(value)
-                lim = self.TEST_FORCE_LIMIT_N
-                if len(value) != 5 or not all(_finite(v) and not isinstance(v, bool)
-                                              and abs(v) <= lim for v in value):
-                    raise ValueError(f'test_force_n must be 5 finite forces within +-{lim:g} '
-                                     f'N, got {value!r}')
-                value = tuple(float(v) for v in value)
+            param = PLANT_SCHEMA.by_field(name)
+            value = param.validate(value, name)
+            if param.name == 'air_knife.band_hz' and not value[0] < value[1]:
+                raise ValueError(f'air_knife_band_hz must be [low, high] with low < high, '
+                                 f'got {list(value)!r}')
             changes[name] = value
         return dataclasses.replace(self, **changes)
 

@@ -1,2 +1,2 @@
-"""Shared ROS plumbing of the strip stabilizer graph (topic names, QoS profiles, parameter
-descriptors, the node entry point)."""
+"""Shared ROS plumbing of the strip stabilizer graph: topic names, QoS profiles, status
+keys, node main, parameters declared from the core schemas."""

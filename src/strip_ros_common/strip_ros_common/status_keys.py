@@ -1,8 +1,17 @@
 """Names of the statuses and keys of the graph's status messages (plain Python, no rclpy).
 
-Readers (strip-bag analyze, the HMI bridges, tests) use these constants instead of
-string literals, so a renamed key fails loudly in one place.
+Readers (strip-bag analyze, the HMI bridges, the launcher's monitor, tests) and the nodes
+that publish them use these constants instead of string literals, so a renamed key fails
+loudly in one place.  Values are text in SI units unless the key says otherwise;
+docs/plant.md, docs/controller.md, docs/scheduler.md and docs/status.md describe each key.
+
+* the node statuses: :class:`Plant` (``/strip/plant_status`` and ``/diagnostics``),
+  :class:`Controller` (one status per channel on ``/diagnostics``), :class:`Scheduler`
+  (``/strip/schedule`` and ``/diagnostics``);
+* the line status (``/strip/line_status``): the module-level names below.
 """
+
+from __future__ import annotations
 
 # --- /strip/line_status (diagnostic_msgs/DiagnosticArray, 10 Hz, latched) -------------
 # status names: LINE, channel_status_name(n) for each channel, node_status_name(node)
@@ -71,3 +80,115 @@ ALARM_STATE = 'alarm_state'
 ALARM_RAISED_S = 'raised_s'                 # line time it was raised [s]
 ALARM_CHANGED_S = 'changed_s'
 
+
+# --- node statuses ---------------------------------------------------------------------
+
+class Plant:
+    """Keys of the plant status (``/strip/plant_status`` and ``/diagnostics``)."""
+
+    NAME = 'strip_sim: plant'
+    HARDWARE_ID = 'strip_sim'
+    MODE = 'mode'
+    SIM_TIME_S = 'sim_time_s'
+    REALTIME_FACTOR = 'realtime_factor'
+    TENSION_N = 'tension_n'
+    TENSION_KGF = 'tension_kgf'
+    ACTUATOR_MODEL = 'actuator_model'
+    NEGATIVE_STIFFNESS_N_PER_M = 'negative_stiffness_n_per_m'
+    K_CRIT_IDEAL_N_PER_M = 'k_crit_ideal_n_per_m'
+    K_CRIT_TRUE_N_PER_M = 'k_crit_true_n_per_m'
+    VIBRATION_RMS_M = 'vibration_rms_m'
+    VIBRATION_RMS_PER_CHANNEL_M = 'vibration_rms_per_channel_m'
+    MEAN_DISPLACEMENT_PER_CHANNEL_M = 'mean_displacement_per_channel_m'
+    CONTACT = 'contact'
+    TIMED_OUT_CHANNELS = 'timed_out_channels'
+    DEAD_CHANNELS = 'dead_channels'
+    REJECTED_COMMANDS = 'rejected_commands'
+    REJECTED_TENSIONS = 'rejected_tensions'
+    TENSION_CLAMPED = 'tension_clamped'
+    ECCENTRICITY = 'eccentricity'
+    AIR_KNIFE = 'air_knife'
+    CROSSBOW = 'crossbow'
+    SAMPLES_IN_PERIOD = 'samples_in_period'
+    LOOPS_CLOSED_PCT = 'loops_closed_pct'
+    LATENCY_P50_US = 'latency_p50_us'
+    LATENCY_P99_US = 'latency_p99_us'
+    LATENCY_MAX_US = 'latency_max_us'
+    OVERRUNS = 'overruns'
+
+
+class Controller:
+    """Keys of a controller channel's status on ``/diagnostics`` (one per channel).
+
+    Status name ``<node name>: channel <n>`` (:func:`controller_status_name`),
+    hardware id ``actuator_<n>``.
+    """
+
+    HARDWARE_ID_PREFIX = 'actuator_'
+    K_PPF = 'k_ppf'
+    FILTER_FREQUENCY_HZ = 'filter_frequency_hz'
+    FILTER_DAMPING = 'filter_damping'
+    K_INT = 'k_int'
+    W_REF_M = 'w_ref_m'
+    FORCE_N = 'force_n'
+    INTEGRATOR_N = 'integrator_n'
+    DISPLACEMENT_M = 'displacement_m'
+    SECONDS_SINCE_GOOD_SAMPLE = 'seconds_since_good_sample'
+    FILTER_RESTARTS = 'filter_restarts'
+    SAMPLES = 'samples'
+    BAD_SAMPLES = 'bad_samples'
+    STALE_SAMPLES = 'stale_samples'
+    TIME_RESETS = 'time_resets'
+    SATURATED_SAMPLES = 'saturated_samples'
+    DEADLINE_MISSED = 'deadline_missed'
+    COUNTS = (SAMPLES, BAD_SAMPLES, STALE_SAMPLES, TIME_RESETS, SATURATED_SAMPLES,
+              DEADLINE_MISSED)
+    """The counters of a channel (each a non-negative integer)."""
+
+
+class Scheduler:
+    """Keys of the gain schedule (``/strip/schedule`` and the scheduler's ``/diagnostics``).
+
+    Status name = the scheduler's node name (``gain_scheduler``).
+    """
+
+    HARDWARE_ID = 'gain_schedule'
+    TENSION_N = 'tension_n'
+    TENSION_USED_N = 'tension_used_n'
+    K_CRIT = 'k_crit'
+    K_CRIT_TRUE = 'k_crit_true'
+    K_NEG = 'k_neg'
+    MARGIN = 'margin'
+    K_TARGET = 'k_target'
+    K_APPLIED = 'k_applied'
+    CAP = 'cap'
+    COMPUTE_S = 'compute_s'
+    WIDTH_M = 'width_m'
+    THICKNESS_M = 'thickness_m'
+    GUARD_TRIPPED = 'guard_tripped'
+    GUARD_REASON = 'guard_reason'
+    EVENT = 'event'
+    REJECTED_TENSIONS = 'rejected_tensions'
+    GUARD_SAMPLES = 'guard_samples'
+    CONTROLLERS_ACKED = 'controllers_acked'
+    G_M_PER_N = 'g_m_per_n'
+
+
+def keys_of(group) -> tuple[str, ...]:
+    """Every key constant of a group (Plant, Controller, Scheduler), in declaration order."""
+    return tuple(v for k, v in vars(group).items()
+                 if k.isupper() and isinstance(v, str) and k not in
+                 ('NAME', 'HARDWARE_ID', 'HARDWARE_ID_PREFIX'))
+
+
+def controller_status_name(node_name: str, channel: int) -> str:
+    """The status name of one controller channel, e.g. 'strip_ppf_controller: channel 3'."""
+    return f'{node_name}: channel {channel}'
+
+
+def is_controller_status(name: str) -> bool:
+    return ': channel ' in name
+
+
+def is_scheduler_status(hardware_id: str) -> bool:
+    return hardware_id == Scheduler.HARDWARE_ID

@@ -103,7 +103,7 @@ def simulate(red, tension_n, k_ppf, filter_hz, f_d_hz, entry, dt, duration_s, fi
     plant = DiscreteStripPlant(red, tension_n, dt)
     settings = ChannelSettings(k_ppf=k_ppf, filter_frequency_hz=filter_hz,
                                filter_damping=context.XI_F, k_int=k_int_si,
-                               force_limit_n=1e5, restart_interval_s=10 * dt)
+                               force_limit_n=1000.0, restart_interval_s=10 * dt)
     channels = [ChannelController(settings) for _ in range(n_act)]
     dist = _entry_force(entry, n_act)
     steps = int(round(duration_s / dt))

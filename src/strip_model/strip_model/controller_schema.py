@@ -1,0 +1,72 @@
+"""Parameter schema of the PPF controller node ``strip_ppf_controller`` (docs/controller.md).
+
+The per-channel fields of :class:`strip_model.control.ChannelSettings` check their
+values against these ranges (one range per quantity for the node and the core).
+"""
+
+from __future__ import annotations
+
+from . import quantities as q
+from .schema import Param, Rule, Schema, same_quantity
+
+NYQUIST_FRACTION = 0.45
+"""The PPF filter must stay below this fraction of the sample rate."""
+
+
+def _filter_below_nyquist(values) -> str:
+    limit = NYQUIST_FRACTION / values['sample_period_s']
+    f = values['filter_frequency_hz']
+    return '' if f < limit else (f'filter_frequency_hz {f:g} Hz must be below {limit:g} Hz '
+                                 f'({NYQUIST_FRACTION} / sample_period_s)')
+
+
+def _nominal_inside_valid(values) -> str:
+    lo, nominal, hi = (values['gap_valid_min_m'], values['nominal_gap_m'],
+                       values['gap_valid_max_m'])
+    return '' if lo < nominal < hi else \
+        (f'nominal_gap_m = {nominal:g} m must lie inside (gap_valid_min_m, gap_valid_max_m)'
+         f' = ({lo:g}, {hi:g}) m')
+
+
+CONTROLLER_SCHEMA = Schema('strip_ppf_controller', (
+    same_quantity(q.CHANNEL_LIST, description='channels hosted by this node, 1-5 (actuator_n '
+                  'reads gap_n)', read_only=True),
+    Param('channel', 0, 'host only this channel (1-5); 0 = use the channels parameter',
+          low=0, high=q.N_CHANNELS, read_only=True),
+    Param('k_ppf', 2000.0, 'PPF gain K_PPF: force per metre of filtered displacement '
+          '(eq. 51); the gain scheduler sets it', unit='N/m', low=0.0, high=50000.0),
+    Param('filter_frequency_hz', 5.0, 'PPF filter frequency w_f / 2 pi (eqs. 23, 64-65; '
+          '5 Hz in section 5.2)', unit='Hz', low=0.1, high=200.0),
+    Param('filter_damping', 0.7, 'PPF filter damping ratio xi_f', low=0.01, high=0.99),
+    Param('k_int', 10.0, 'integral flatness gain K_int (eqs. 51, 66)', unit='N/(m s)',
+          low=0.0, high=10000.0),
+    Param('flatness_reference_m', [0.0] * q.N_CHANNELS, 'flatness reference w_ref per '
+          'channel (index n-1), displacement from the centre', unit='m', low=-0.010,
+          high=0.010, length=q.N_CHANNELS, field='w_ref_m'),
+    same_quantity(q.FORCE_LIMIT_N, description='actuator force limit; commands saturate at '
+                  '+-limit (section 5.1: 180 N)'),
+    same_quantity(q.NOMINAL_GAP_M, description='gap of a centred strip; w = nominal_gap - '
+                  'gap'),
+    Param('gap_valid_min_m', 0.0, 'smallest plausible gap reading; below it the sample is '
+          'rejected', unit='m', low=0.0, high=0.1),
+    Param('gap_valid_max_m', 0.030, 'largest plausible gap reading; above it the sample is '
+          'rejected', unit='m', low=0.0, high=0.2),
+    same_quantity(q.SAMPLE_PERIOD_S, description='nominal scan time T; 10 T without a good '
+                  'sample restarts the PPF filter (the integrator is kept)', read_only=True),
+    Param('max_sample_age_s', 0.02, 'a sample whose stamp differs from the clock by more '
+          'than this is stale and rejected', unit='s', low=0.0005, high=1.0),
+    Param('input_timeout_s', 0.1, 'no good sample for this long: output zero, states reset, '
+          'ERROR on /diagnostics', unit='s', low=0.001, high=10.0),
+    Param('gain_transfer_time_s', 0.02, 'decay time of the force offset left by a k_ppf '
+          'change (bumpless transfer); 0 = plain switch', unit='s', low=0.0, high=1.0),
+    q.STATUS_PERIOD_S,
+), rules=(
+    Rule(('channels',), 'channels distinct', q.distinct('channels')),
+    Rule(('filter_frequency_hz', 'sample_period_s'),
+         f'filter_frequency_hz < {NYQUIST_FRACTION} / sample_period_s', _filter_below_nyquist),
+    Rule(('gap_valid_min_m', 'gap_valid_max_m'), 'gap_valid_min_m < gap_valid_max_m',
+         q.ordered('gap_valid_min_m', 'gap_valid_max_m')),
+    Rule(('gap_valid_min_m', 'nominal_gap_m', 'gap_valid_max_m'),
+         'gap_valid_min_m < nominal_gap_m < gap_valid_max_m', _nominal_inside_valid),
+))
+"""The controller node's parameters."""
