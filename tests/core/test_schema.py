@@ -3,6 +3,7 @@
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from strip_line.config import ConfigError, load_config
@@ -18,7 +19,7 @@ from strip_model.schema import Param, ParameterError, Rule, Schema, check_number
 from strip_model.schema_docs import SCHEMAS, blocks, render, stale
 from strip_model.simulation import RuntimeSettings
 
-from conftest import REPO
+REPO = Path(__file__).resolve().parents[2]
 
 
 def test_param_checks_type_range_open_ends_choices_and_length():

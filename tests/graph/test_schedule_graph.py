@@ -121,8 +121,8 @@ def test_default_rise_ramps_every_controller_within_the_latency(line):
     """The shipped rise rules (hold, deadband, rate): the ramp starts when the hold ends,
     every step of it reaches the controller within GAIN_LATENCY_S of the scheduler's ramp,
     and the fall back to 600 kgf is immediate."""
-    from gain_scheduler.node import PARAMETERS
-    rules = {k: PARAMETERS[k][0] for k in ('rise_hold_s', 'rise_rate_n_per_m_s',
+    from strip_model.scheduler_schema import SCHEDULER_SCHEMA
+    rules = {k: SCHEDULER_SCHEMA[k].default for k in ('rise_hold_s', 'rise_rate_n_per_m_s',
                                            'rise_deadband_n')}
     assert rules['rise_hold_s'] > 0 and rules['rise_rate_n_per_m_s'] < 1e4, rules
     res = line.probe.set_params('/gain_scheduler', **rules)

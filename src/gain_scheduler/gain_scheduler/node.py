@@ -16,9 +16,6 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import (
-    SetParametersResult,
-)
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -27,84 +24,21 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, Float64MultiArray
 from std_srvs.srv import Trigger
 from strip_model.actuator import electromagnet_negative_stiffness
-from strip_model.params import StripParameters, kgf_to_n
 from strip_model.guard import GuardSettings, InstabilityGuard
+from strip_model.params import StripParameters
 from strip_model.schedule import GainSchedule, ScheduleSettings, StabilityLimits
+from strip_model.scheduler_schema import SCHEDULER_SCHEMA
 
 from strip_ros_common.main import run_node
-from strip_ros_common.params import descriptor as _descriptor
+from strip_ros_common.params import declare_schema
 from strip_ros_common import qos, topics
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
-ACTUATOR_MODELS = ('ideal', 'electromagnet')
 REQUEST_TIMEOUT_S = 3.0  # wall time before an unanswered parameter request is re-sent
-
-# name: (default, description, (low, high) or None, read_only)
-PARAMETERS = {
-    'controller_nodes': (['/strip_ppf_controller'],
-                         'controller node names whose k_ppf parameter is set', None, True),
-    'margin': (0.8, 'K_PPF = margin (K_crit - k_neg) [-]', (0.01, 1.0), False),
-    'tension_min_n': (kgf_to_n(600.0), 'lowest valid line tension [N]; its gain is used '
-                      'before the first tension arrives', (1.0, 2.0e5), False),
-    'tension_max_n': (kgf_to_n(2000.0), 'highest valid line tension [N]', (1.0, 2.0e5),
-                      False),
-    'rise_rate_n_per_m_s': (500.0, 'largest rise of K_PPF [N/m per s]', (1.0, 1.0e6),
-                            False),
-    'rise_deadband_n': (50.0, 'tension rise [N] needed before the gain follows upwards',
-                        (0.0, 1.0e4), False),
-    'rise_hold_s': (1.0, 'time [s] every reading must stay above the deadband before a '
-                    'rise', (0.0, 600.0), False),
-    'tension_resolution_n': (10.0, 'tension grid [N]; tensions are rounded down to it',
-                             (0.1, 1000.0), True),
-    'actuator_model': ('ideal', "'ideal' (paper: k_neg from magnet_negative_stiffness_n_"
-                       "per_m) or 'electromagnet' (k_neg of the section 5.1 biased pair)",
-                       None, False),
-    'magnet_negative_stiffness_n_per_m': (0.0, 'k_neg per actuator [N/m] for actuator_model '
-                                          'ideal; the limit becomes K_crit - k_neg',
-                                          (0.0, 1.0e5), False),
-    'magnet_bias_current_a': (0.65, 'bias current of the electromagnet pair [A]',
-                              (0.0, 6.0), False),
-    'magnet_nominal_gap_m': (0.015, 'nominal magnet gap each side [m]', (0.001, 0.1), False),
-    'magnet_static_force_n': (0.0, 'static force per actuator [N] (e.g. flatness hold): '
-                              'raises k_neg by 2 |F| / gap', (0.0, 1000.0), False),
-    'width_m': (1.2, 'strip width [m] until /strip/coil says otherwise', (0.1, 5.0), True),
-    'thickness_m': (0.8e-3, 'strip thickness [m] until /strip/coil says otherwise',
-                    (1e-5, 0.02), True),
-    'update_period_s': (0.1, 'period [s] of gain updates while ramping and of the schedule '
-                        'publication', (0.01, 10.0), True),
-    'resync_period_s': (2.0, 'period [s] at which every controller is re-sent the gain '
-                        '(a restarted controller is corrected)', (0.1, 600.0), True),
-    'precompute_step_n': (500.0, 'tension step [N] of limits precomputed at start so a fall '
-                          'acts at once from the cache; 0 = none', (0.0, 1.0e5), True),
-    'guard_enabled': (True, 'run the instability guard on /strip/gaps', None, False),
-    'guard_window_s': (0.2, "interval [s] between the guard's drift checks", (0.01, 10.0),
-                       False),
-    'guard_smoothing_s': (0.1, 'time constant [s] of the two-pole low-pass that removes '
-                          'the vibration before the drift test', (0.001, 10.0), False),
-    'guard_growth_windows': (4, 'consecutive windows of growing low-frequency displacement '
-                             'that trip the guard', (2, 50), False),
-    'guard_min_window_growth': (1.1, 'least growth of the mean per window [-]',
-                                (1.001, 100.0), False),
-    'guard_growth_factor': (1.6, 'least total growth over those windows [-]', (1.001, 1000.0),
-                            False),
-    'guard_floor_m': (0.5e-3, 'a mean drift below this [m] never trips', (0.0, 0.1),
-                      False),
-    'guard_excursion_limit_m': (6e-3, '|displacement| beyond this [m] trips at once',
-                                (1e-4, 0.1), False),
-    'guard_trip_gain_fraction': (0.25, 'K_PPF after a trip, as a fraction of the gain at '
-                                 'the trip [-]', (0.0, 1.0), False),
-    'nominal_gap_m': (0.015, 'gap of a centred strip [m]; w = nominal_gap - gap',
-                      (0.001, 0.1), False),
-    'diagnostics_period_s': (1.0, 'period of /diagnostics [s]', (0.05, 60.0), True),
-}
-
 
 def schedule_settings(values: dict) -> ScheduleSettings:
     """ScheduleSettings from the node's parameters (raises ValueError)."""
-    model = values['actuator_model']
-    if model not in ACTUATOR_MODELS:
-        raise ValueError(f'actuator_model must be one of {ACTUATOR_MODELS}, got {model!r}')
-    if model == 'electromagnet':
+    if values['actuator_model'] == 'electromagnet':
         k_neg = electromagnet_negative_stiffness(
             bias_current_a=values['magnet_bias_current_a'],
             nominal_gap_m=values['magnet_nominal_gap_m'],
@@ -130,6 +64,17 @@ def guard_settings(values: dict) -> GuardSettings:
                          trip_gain_fraction=values['guard_trip_gain_fraction'])
 
 
+def settings_problem(values: dict) -> str:
+    """'' when the schedule and guard settings can be built from ``values``, else why
+    (k_neg of the electromagnet model can leave its range)."""
+    try:
+        schedule_settings(values)
+        guard_settings(values)
+    except ValueError as exc:
+        return str(exc)
+    return ''
+
+
 class ControllerLink:
     """Parameter client of one controller node and what it acknowledged."""
 
@@ -147,13 +92,9 @@ class GainSchedulerNode(Node):
 
     def __init__(self, node_name: str = 'gain_scheduler', **kwargs):
         super().__init__(node_name, **kwargs)
-        for name, (default, text, bounds, read_only) in PARAMETERS.items():
-            self.declare_parameter(name, default,
-                                   _descriptor(name, default, text, bounds, read_only))
-        self._values = {name: self.get_parameter(name).value for name in PARAMETERS}
+        self.params = declare_schema(self, SCHEDULER_SCHEMA, check=settings_problem)
+        self._values = self.params.values
         names = [n if n.startswith('/') else '/' + n for n in self._values['controller_nodes']]
-        if not names or any(not n.strip('/') for n in names) or len(set(names)) != len(names):
-            raise ValueError(f'controller_nodes must be distinct node names, got {names}')
         settings = schedule_settings(self._values)
         self._guard = InstabilityGuard(guard_settings(self._values))
         params = StripParameters(width_m=self._values['width_m'],
@@ -180,8 +121,7 @@ class GainSchedulerNode(Node):
                 self._filler.submit(self._limits.limit, params, t)
                 t += step
 
-        self.add_on_set_parameters_callback(self._on_set_parameters)
-        self.add_post_set_parameters_callback(self._after_set_parameters)
+        self.params.on_change(self._after_set_parameters)
         self._schedule_pub = self.create_publisher(DiagnosticStatus, topics.SCHEDULE,
                                                    qos.latched())
         self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
@@ -202,28 +142,15 @@ class GainSchedulerNode(Node):
         self._publish_schedule(force=True)
 
     # --- parameters --------------------------------------------------------------------
-    def _on_set_parameters(self, params) -> SetParametersResult:
-        values = dict(self._values)
-        for p in params:
-            if p.name in values:
-                values[p.name] = p.value
-        try:
-            schedule_settings(values)
-            guard_settings(values)
-        except ValueError as exc:
-            return SetParametersResult(successful=False, reason=str(exc))
-        return SetParametersResult(successful=True)
-
-    def _after_set_parameters(self, params) -> None:
-        for p in params:
-            if p.name in self._values:
-                self._values[p.name] = p.value
+    def _after_set_parameters(self, changed: dict) -> None:
+        if not changed:
+            return
         before = self.schedule.k_applied
         self.schedule.set_settings(schedule_settings(self._values))
         trip = self._guard.trip
         self._guard = InstabilityGuard(guard_settings(self._values), trip=trip)
         self._set_guard_subscription(self._values['guard_enabled'])
-        self.schedule.event = 'parameters: ' + ', '.join(f'{p.name}={p.value}' for p in params)
+        self.schedule.event = 'parameters: ' + ', '.join(f'{k}={v}' for k, v in changed.items())
         self.get_logger().info(self.schedule.event)
         self._send_if_changed(falling=self.schedule.k_applied < before)
 

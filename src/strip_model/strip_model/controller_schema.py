@@ -60,8 +60,11 @@ CONTROLLER_SCHEMA = Schema('strip_ppf_controller', (
     Param('gain_transfer_time_s', 0.02, 'decay time of the force offset left by a k_ppf '
           'change (bumpless transfer); 0 = plain switch', unit='s', low=0.0, high=1.0),
     q.STATUS_PERIOD_S,
+    Param('trend_block_samples', 100, 'samples per channel in each /strip/gap_trend block '
+          '(100 at 1 kHz = 10 blocks per second of line time); 0 = no trend', low=0,
+          high=10000, read_only=True),
 ), rules=(
-    Rule(('channels',), 'channels distinct', q.distinct('channels')),
+    Rule(('channels',), 'channels: distinct channels 1-5', q.channel_list('channels')),
     Rule(('filter_frequency_hz', 'sample_period_s'),
          f'filter_frequency_hz < {NYQUIST_FRACTION} / sample_period_s', _filter_below_nyquist),
     Rule(('gap_valid_min_m', 'gap_valid_max_m'), 'gap_valid_min_m < gap_valid_max_m',

@@ -39,8 +39,8 @@ SAMPLE_PERIOD_S = Param('sample_period_s', 1e-3, 'sample period (scan time T)', 
                         low=1e-4, high=1e-2)
 STATUS_PERIOD_S = Param('diagnostics_period_s', 1.0, 'period of /diagnostics', unit='s',
                         low=0.05, high=60.0, read_only=True)
-CHANNEL_LIST = Param('channels', list(range(1, N_CHANNELS + 1)), 'channels 1-5',
-                     low=1, high=N_CHANNELS)
+CHANNEL_LIST = Param('channels', list(range(1, N_CHANNELS + 1)), 'channels 1-5')
+"""A list of channel numbers; its rule is :func:`channel_list`."""
 
 
 def distinct(name: str):
@@ -51,6 +51,17 @@ def distinct(name: str):
             return f'{name} must not be empty'
         if len(set(items)) != len(items):
             return f'{name} has duplicates: {items}'
+        return ''
+    return check
+
+
+def channel_list(name: str):
+    """A rule body: ``name`` lists distinct channel numbers 1-5, at least one."""
+    def check(values) -> str:
+        items = list(values[name])
+        if not items or len(set(items)) != len(items) or \
+                any(not 1 <= c <= N_CHANNELS for c in items):
+            return f'{name} must be distinct numbers 1-{N_CHANNELS}, got {items}'
         return ''
     return check
 

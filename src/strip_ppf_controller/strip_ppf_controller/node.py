@@ -13,65 +13,25 @@ import time
 import numpy as np
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import (
-    SetParametersResult,
-)
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from strip_model.control import ChannelController, ChannelSettings
+from strip_model.controller_schema import CONTROLLER_SCHEMA
 from strip_model.line_status import TrendBuffer
 
 from strip_ros_common.main import run_node
-from strip_ros_common.params import descriptor as _descriptor
+from strip_ros_common.params import declare_schema
 from strip_ros_common import qos, topics
 
 N_CHANNELS = topics.N_CHANNELS
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
 
-# name: (default, description, (low, high) or None, read_only)
-PARAMETERS = {
-    'channels': (list(range(1, N_CHANNELS + 1)),
-                 'channels hosted by this node, 1-5 (actuator_n reads gap_n)', None, True),
-    'channel': (0, 'host only this channel (1-5); 0 = use the channels parameter',
-                (0, N_CHANNELS), True),
-    'k_ppf': (2000.0, 'PPF gain K_PPF [N/m]: force per metre of filtered displacement '
-              '(eq. 51); the gain scheduler sets it', (0.0, 50000.0), False),
-    'filter_frequency_hz': (5.0, 'PPF filter frequency w_f / 2 pi [Hz] (eq. 23, 64-65)',
-                            (0.1, 200.0), False),
-    'filter_damping': (0.7, 'PPF filter damping ratio xi_f [-]', (0.01, 0.99), False),
-    'k_int': (10.0, 'integral flatness gain K_int [N/(m s)] (eq. 51, 66)', (0.0, 10000.0),
-              False),
-    'flatness_reference_m': ([0.0] * N_CHANNELS,
-                             'flatness reference w_ref per channel (index n-1) [m], '
-                             'displacement from the centre, each within +-0.010', None, False),
-    'force_limit_n': (180.0, 'actuator force limit [N]; commands saturate at +-limit',
-                      (0.0, 1000.0), False),
-    'nominal_gap_m': (0.015, 'gap of a centred strip [m]; w = nominal_gap - gap',
-                      (0.001, 0.1), False),
-    'gap_valid_min_m': (0.0, 'smallest plausible gap reading [m]', (0.0, 0.1), False),
-    'gap_valid_max_m': (0.030, 'largest plausible gap reading [m]', (0.0, 0.2), False),
-    'sample_period_s': (0.001, 'nominal scan time T [s]; 10 T without a good sample '
-                        'restarts the PPF filter (the integrator is kept)', (0.0001, 0.1), True),
-    'max_sample_age_s': (0.02, 'a sample whose stamp differs from the clock by more than '
-                         'this [s] is stale and rejected', (0.0005, 1.0), False),
-    'input_timeout_s': (0.1, 'no good sample for this long [s]: output zero, states reset, '
-                        'ERROR on /diagnostics', (0.001, 10.0), False),
-    'gain_transfer_time_s': (0.02, 'decay time [s] of the force offset left by a k_ppf '
-                             'change (bumpless transfer); 0 = plain switch', (0.0, 1.0),
-                             False),
-    'diagnostics_period_s': (1.0, 'period of /diagnostics [s]', (0.05, 60.0), True),
-    'trend_block_samples': (100, 'samples per channel in each /strip/gap_trend block (100 at '
-                            '1 kHz = 10 blocks per second of line time); 0 = no trend',
-                            (0, 10000), True),
-}
 # ROS parameter -> ChannelSettings field (per-node values shared by the hosted channels)
-SETTINGS_FIELDS = {'k_ppf': 'k_ppf', 'filter_frequency_hz': 'filter_frequency_hz',
-                   'filter_damping': 'filter_damping', 'k_int': 'k_int',
-                   'force_limit_n': 'force_limit_n',
-                   'gain_transfer_time_s': 'gain_transfer_time_s'}
+SETTINGS_FIELDS = ('k_ppf', 'filter_frequency_hz', 'filter_damping', 'k_int', 'force_limit_n',
+                   'gain_transfer_time_s')
 
 
 def stamp_ns(stamp) -> int:
@@ -106,15 +66,9 @@ class PpfControllerNode(Node):
 
     def __init__(self, node_name: str = 'strip_ppf_controller', **kwargs):
         super().__init__(node_name, **kwargs)
-        for name, (default, text, bounds, read_only) in PARAMETERS.items():
-            self.declare_parameter(name, default,
-                                   _descriptor(name, default, text, bounds, read_only))
+        self.params = declare_schema(self, CONTROLLER_SCHEMA)
+        values = self._values = self.params.values
         numbers = self._hosted_channels()
-        values = {name: self.get_parameter(name).value for name in PARAMETERS}
-        problem = self._check(values)
-        if problem:
-            raise ValueError(problem)
-        self._values = values
         self._period_s = values['sample_period_s']
         self.channels = [ChannelState(n, ChannelController(self._settings(values, n)),
                                       values['trend_block_samples']) for n in numbers]
@@ -126,8 +80,7 @@ class PpfControllerNode(Node):
         # time: the states are kept and resume if the next sample follows in sim time.
         self._sim_time = bool(self.get_parameter('use_sim_time').value)
 
-        self.add_on_set_parameters_callback(self._on_set_parameters)
-        self.add_post_set_parameters_callback(self._after_set_parameters)
+        self.params.on_change(self._after_set_parameters)
         self._command_pub = self.create_publisher(JointState, topics.FORCE_COMMAND,
                                                   qos.control_stream())
         self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
@@ -148,53 +101,16 @@ class PpfControllerNode(Node):
 
     # --- parameters --------------------------------------------------------------------
     def _hosted_channels(self) -> list[int]:
-        single = self.get_parameter('channel').value
-        numbers = [single] if single else list(self.get_parameter('channels').value)
-        if not numbers or len(set(numbers)) != len(numbers) or \
-                any(not 1 <= n <= N_CHANNELS for n in numbers):
-            raise ValueError(f'channels must be distinct numbers 1-{N_CHANNELS}, got {numbers}')
-        return sorted(numbers)
+        single = self._values['channel']
+        return [single] if single else sorted(self._values['channels'])
 
     @staticmethod
     def _settings(values: dict, number: int) -> ChannelSettings:
-        fields = {field: float(values[name]) for name, field in SETTINGS_FIELDS.items()}
+        fields = {name: float(values[name]) for name in SETTINGS_FIELDS}
         return ChannelSettings(w_ref_m=float(values['flatness_reference_m'][number - 1]),
                                restart_interval_s=10 * values['sample_period_s'], **fields)
 
-    def _check(self, values: dict) -> str:
-        """Empty string when the parameter set is consistent, else the reason."""
-        ref = list(values['flatness_reference_m'])
-        if len(ref) != N_CHANNELS or any(not math.isfinite(v) or abs(v) > 0.010 for v in ref):
-            return (f'flatness_reference_m must be {N_CHANNELS} values within +-0.010 m, '
-                    f'got {ref}')
-        nyquist_hz = 0.45 / values['sample_period_s']
-        if values['filter_frequency_hz'] >= nyquist_hz:
-            return (f'filter_frequency_hz {values["filter_frequency_hz"]:g} Hz must be below '
-                    f'{nyquist_hz:g} Hz (0.45 / sample_period_s)')
-        if values['gap_valid_min_m'] >= values['gap_valid_max_m']:
-            return 'gap_valid_min_m must be below gap_valid_max_m'
-        if not values['gap_valid_min_m'] < values['nominal_gap_m'] < values['gap_valid_max_m']:
-            return 'nominal_gap_m must lie inside [gap_valid_min_m, gap_valid_max_m]'
-        try:
-            for n in range(1, N_CHANNELS + 1):
-                self._settings(values, n)
-        except ValueError as exc:
-            return str(exc)
-        return ''
-
-    def _on_set_parameters(self, params) -> SetParametersResult:
-        values = dict(self._values)
-        for p in params:
-            if p.name in values:
-                values[p.name] = p.value
-        reason = self._check(values)
-        return SetParametersResult(successful=not reason, reason=reason)
-
-    def _after_set_parameters(self, params) -> None:
-        changed = [p for p in params
-                   if p.name in self._values and self._values[p.name] != p.value]
-        for p in changed:
-            self._values[p.name] = p.value
+    def _after_set_parameters(self, changed: dict) -> None:
         for ch in self.channels:
             new = self._settings(self._values, ch.number)
             changes = {f: getattr(new, f) for f in ('k_ppf', 'filter_frequency_hz',
@@ -205,8 +121,8 @@ class PpfControllerNode(Node):
                 ch.controller.configure(**changes)
         if not changed:
             return  # e.g. the scheduler re-sending the same gain
-        text = 'parameters changed: ' + ', '.join(f'{p.name}={p.value}' for p in changed)
-        if all(p.name == 'k_ppf' for p in changed):  # the scheduler ramps at 10 Hz
+        text = 'parameters changed: ' + ', '.join(f'{k}={v}' for k, v in changed.items())
+        if all(name == 'k_ppf' for name in changed):  # the scheduler ramps at 10 Hz
             self.get_logger().info(text, throttle_duration_sec=1.0)
         else:
             self.get_logger().info(text)

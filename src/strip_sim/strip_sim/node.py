@@ -22,107 +22,23 @@ import numpy as np
 import rclpy
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import (
-    SetParametersResult,
-)
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
-from strip_model.actuator import ACTUATOR_MODELS
-from strip_model.disturbance import CROSSBOW_SHAPES
-from strip_model.params import StripParameters, kgf_to_n, n_to_kgf
+from strip_model.params import StripParameters, n_to_kgf
+from strip_model.plant_schema import DEFAULT_ENTRY_X, PLANT_SCHEMA
 from strip_model.simulation import PlantConfig, RuntimeSettings, StripSimulation
 
 from strip_ros_common.main import run_node
-from strip_ros_common.params import descriptor as _descriptor
+from strip_ros_common.params import declare_schema
 from strip_ros_common import qos, topics
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
-MODES = ('realtime', 'lockstep')
 N_CH = topics.N_CHANNELS
-DEFAULT_ENTRY_X = [round(float(x), 6) for x in np.linspace(0.0, 1.2, 13)]
-
-# name: (default, description, range or None, read_only)
-PARAMETERS = {
-    'mode': ('realtime', "clock: 'realtime' (wall-clock pace) or 'lockstep' (step when "
-             'every live controller has answered; publishes /clock)', None, True),
-    'sample_period_s': (1e-3, 'sample period of the published gaps [s]', (1e-4, 1e-2), True),
-    'substeps': (2, 'exact ZOH integration steps per sample', (1, 20), True),
-    'actuator_model': ('ideal', "actuator: 'ideal' force source (paper) or 'electromagnet' "
-                       '(biased pair of section 5.1, adds a negative stiffness)', None, True),
-    'bias_current_a': (0.65, 'electromagnet bias current [A] (section 5.1)', (0.0, 6.0), True),
-    'force_limit_n': (180.0, 'force limit per actuator [N] (section 5.1)', (1.0, 1000.0), True),
-    'nominal_gap_m': (0.015, 'gap of a centred strip to each magnet [m] (D/2, D = 30 mm)',
-                      (0.002, 0.05), True),
-    'contact_gap_m': (5e-4, 'gap at which the strip counts as touching a magnet [m]',
-                      (1e-5, 5e-3), True),
-    'strip.thickness_m': (0.8e-3, 'strip thickness [m] (Table 1)', (1e-4, 5e-3), True),
-    'strip.width_m': (1.2, 'strip width [m] (Table 1); the actuators stay at +-0.5 m',
-                      (1.05, 2.0), True),
-    'tension_min_n': (kgf_to_n(400.0), 'lowest modelled tension [N] (reduced basis range)',
-                      (100.0, 2e5), True),
-    'tension_max_n': (kgf_to_n(1500.0), 'highest modelled tension [N]', (100.0, 2e5), True),
-    'initial_tension_n': (kgf_to_n(600.0), 'tension before the first /strip/tension [N]',
-                          (100.0, 2e5), True),
-    'krylov_q': (16, 'Krylov vectors per input and expansion tension (eq. 14)', (4, 40), True),
-    'expansion_tensions': (3, 'expansion tensions of the reduced basis across the range',
-                           (1, 8), True),
-    'eccentricity.entry_x_m': (DEFAULT_ENTRY_X, 'eccentricity entry points across the width '
-                               '[m from the edge x = 0]; the force is shared equally', None,
-                               True),
-    'eccentricity.entry_y_m': (0.2, 'height of the eccentricity entry points above the lower '
-                               'roller [m]', (0.01, 1.99), True),
-    'air_knife.band_y_m': ([0.05, 0.15], 'band [y_low, y_high] of the air-knife pressure above'
-                           ' the lower roller [m]', None, True),
-    'crossbow.shape': ('parabolic', "stress-free crossbow shape: 'parabolic' (C) or "
-                       "'w_shape'", None, True),
-    'crossbow.reference_tension_n': (kgf_to_n(600.0), 'tension at which crossbow.depth_m is '
-                                     'the bow seen at the sensor row [N]', (100.0, 2e5), True),
-    'seed': (0, 'seed of the sensor noise and air-knife generators', (0, 2 ** 31 - 1), True),
-    'lockstep.channels': ([1, 2, 3, 4, 5], 'channels whose answers lockstep waits for', None,
-                          True),
-    'lockstep.channel_timeout_s': (1.0, 'wall time after which an unanswering channel is '
-                                   'dead in lockstep [s]', (0.01, 60.0), True),
-    'lockstep.startup_timeout_s': (20.0, 'wall time the first sample waits for the '
-                                   'controllers to start [s]', (0.0, 600.0), True),
-    'lockstep.resend_period_s': (0.02, 'a sample not yet answered is re-sent after this [s]',
-                                 (0.001, 10.0), True),
-    'publish.truth_every': (1, 'publish displacement_true and force_applied every n samples',
-                            (1, 1000), True),
-    'publish.clock_every': (5, 'publish /clock every n samples (controllers reject samples '
-                            'more than 20 ms from their clock)', (1, 1000), True),
-    'realtime.min_loops_closed_pct': (99.0, 'real time: below this share of loops closed '
-                                      'within one sample in a status period the plant warns '
-                                      'that its results depart from lockstep [%]',
-                                      (0.0, 100.0), True),
-    'status_period_s': (1.0, 'period of /strip/plant_status and /diagnostics (wall) [s]',
-                        (0.05, 60.0), True),
-    # runtime settings (RuntimeSettings fields, '.' -> '_')
-    'eccentricity.enabled': (True, 'roller eccentricity sinusoid on/off (eq. 63)', None, False),
-    'eccentricity.amplitude_n': (1.0, 'eccentricity force amplitude [N] (eq. 63: 1 N)',
-                                 (0.0, 200.0), False),
-    'eccentricity.frequency_hz': (5.0, 'eccentricity frequency f_d [Hz] (eq. 63: 5 Hz)',
-                                  (0.01, 200.0), False),
-    'eccentricity.phase_rad': (0.0, 'eccentricity phase [rad]', (-2 * math.pi, 2 * math.pi),
-                               False),
-    'air_knife.enabled': (False, 'band-limited random air-knife force on/off', None, False),
-    'air_knife.rms_n': (0.5, 'air-knife force RMS [N]', (0.0, 100.0), False),
-    'air_knife.band_hz': ([1.0, 30.0], 'air-knife pass band [f_low, f_high] [Hz]', None, False),
-    'crossbow.enabled': (False, 'static crossbow on/off', None, False),
-    'crossbow.depth_m': (1e-3, 'crossbow depth at the sensor row [m]: centre minus outer '
-                         'sensors, + towards the +z magnet', (-0.01, 0.01), False),
-    'sensor.noise_m': (2e-6, 'gap sensor noise standard deviation [m]', (0.0, 1e-3), False),
-    'sensor.offset_m': ([0.0] * 5, 'gap sensor offsets per channel [m]', None, False),
-    'sensor.fault_channel': (0, 'fault drill: this channel (1-5) reads NaN, as a lost laser '
-                             'reading; 0 = none', (0, 5), False),
-    'command_timeout_s': (0.05, 'a force command older than this counts as zero [s] '
-                          "(simulated time; the control streams' DDS deadline)", (1e-4, 10.0),
-                          False),
-}
-STRUCTURAL = {k for k, v in PARAMETERS.items() if v[3]}
-
+RUNTIME = [p for p in PLANT_SCHEMA if not p.read_only]
+"""The parameters that may change while running: RuntimeSettings fields."""
 
 def _stamp(ns: int) -> Time:
     return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
@@ -137,26 +53,11 @@ class StripSimNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('strip_sim', **kwargs)
-        for name, (default, text, rng, ro) in PARAMETERS.items():
-            self.declare_parameter(name, default, _descriptor(name, default, text, rng, ro))
-        p = {name: self.get_parameter(name).value for name in PARAMETERS}
+        self.params = declare_schema(self, PLANT_SCHEMA)
+        p = self.params.values
         self.mode = p['mode']
-        if self.mode not in MODES:
-            raise ValueError(f'mode must be one of {MODES}, got {self.mode!r}')
-        if p['actuator_model'] not in ACTUATOR_MODELS:
-            raise ValueError(f'actuator_model must be one of {ACTUATOR_MODELS}, '
-                             f"got {p['actuator_model']!r}")
-        if p['crossbow.shape'] not in CROSSBOW_SHAPES:
-            raise ValueError(f'crossbow.shape must be one of {CROSSBOW_SHAPES}, '
-                             f"got {p['crossbow.shape']!r}")
         channels = list(p['lockstep.channels'])
-        if not channels or any(c < 1 or c > N_CH for c in channels) \
-                or len(set(channels)) != len(channels):
-            raise ValueError(f'lockstep.channels must be distinct channels 1..{N_CH}, '
-                             f'got {channels}')
         band = list(p['air_knife.band_y_m'])
-        if len(band) != 2:
-            raise ValueError(f'air_knife.band_y_m must be [y_low, y_high], got {band}')
         strip = StripParameters(thickness_m=p['strip.thickness_m'], width_m=p['strip.width_m'])
         entry_x = list(p['eccentricity.entry_x_m'])
         if entry_x == DEFAULT_ENTRY_X:  # default: the full width of this strip
@@ -171,9 +72,7 @@ class StripSimNode(Node):
             eccentricity_y_m=p['eccentricity.entry_y_m'], air_knife_band_m=tuple(band),
             crossbow_shape=p['crossbow.shape'],
             crossbow_reference_tension_n=p['crossbow.reference_tension_n'], seed=p['seed'])
-        settings = RuntimeSettings().validated(**{
-            name.replace('.', '_'): (tuple(v) if isinstance(v, (list, tuple)) else v)
-            for name, v in p.items() if name not in STRUCTURAL})
+        settings = RuntimeSettings().validated(**{prm.field: p[prm.name] for prm in RUNTIME})
         t0 = time.monotonic()
         self.sim = StripSimulation(config, p['initial_tension_n'], settings)
         self.sim.plant.precompute()
@@ -200,8 +99,7 @@ class StripSimNode(Node):
         self.create_subscription(JointState, topics.FORCE_COMMAND, self._on_command, cs)
         self.create_subscription(Float64, topics.TENSION, self._on_tension, qos.latched())
         self.create_service(Trigger, '~/reset', self._on_reset)
-        self.add_on_set_parameters_callback(self._validate_parameters)
-        self.add_post_set_parameters_callback(self._apply_parameters)
+        self.params.on_change(self._apply_parameters)
 
         self.gap_names = topics.gap_names(N_CH)
         self.act_names = topics.actuator_names(N_CH)
@@ -290,28 +188,8 @@ class StripSimNode(Node):
         self.get_logger().info(response.message)
         return response
 
-    def _validate_parameters(self, params) -> SetParametersResult:
-        changes = {}
-        for prm in params:
-            if prm.name in STRUCTURAL:
-                return SetParametersResult(successful=False,
-                                           reason=f'{prm.name} is read-only (structural)')
-            if prm.name not in PARAMETERS:
-                continue
-            v = prm.value
-            changes[prm.name.replace('.', '_')] = tuple(v) if isinstance(v, (list, tuple)) \
-                else v
-        try:
-            self.sim.settings.validated(**changes)
-        except (ValueError, TypeError) as exc:
-            return SetParametersResult(successful=False, reason=str(exc))
-        return SetParametersResult(successful=True)
-
-    def _apply_parameters(self, params) -> None:
-        changes = {prm.name.replace('.', '_'): (tuple(prm.value)
-                                                if isinstance(prm.value, (list, tuple))
-                                                else prm.value)
-                   for prm in params if prm.name in PARAMETERS}
+    def _apply_parameters(self, changed: dict) -> None:
+        changes = {PLANT_SCHEMA[name].field: value for name, value in changed.items()}
         if changes:
             self.sim.update_settings(**changes)
             self.get_logger().info('plant settings: ' + ', '.join(
