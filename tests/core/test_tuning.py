@@ -152,7 +152,7 @@ def test_prediction_against_the_time_simulation(sim, tuner, tuner_int, k_crits):
         r = tn.tune(t, k_crits[t], 0.8, method, check_sampled=False)
         settings = ChannelSettings(k_ppf=r.k_ppf, filter_frequency_hz=r.filter_frequency_hz,
                                    filter_damping=r.filter_damping, k_int=tn.band.k_int,
-                                   force_limit_n=1e4)
+                                   force_limit_n=1000.0)  # never reached: linear
         simulated = 10 * math.log10(_simulate(sim, t, settings) / open_energy[t])
         assert simulated == pytest.approx(r.predicted_broadband_db, abs=0.05), (t, method)
 
