@@ -71,7 +71,9 @@ class StripSimNode(Node):
             bias_current_a=p['bias_current_a'], eccentricity_x_m=tuple(entry_x),
             eccentricity_y_m=p['eccentricity.entry_y_m'], air_knife_band_m=tuple(band),
             crossbow_shape=p['crossbow.shape'],
-            crossbow_reference_tension_n=p['crossbow.reference_tension_n'], seed=p['seed'])
+            crossbow_reference_tension_n=p['crossbow.reference_tension_n'], seed=p['seed'],
+            mismatch_negative_stiffness_n_per_m=tuple(p['mismatch.negative_stiffness_n_per_m']),
+            mismatch_thickness_scale=p['mismatch.thickness_scale'])
         settings = RuntimeSettings().validated(**{prm.field: p[prm.name] for prm in RUNTIME})
         t0 = time.monotonic()
         self.sim = StripSimulation(config, p['initial_tension_n'], settings)
