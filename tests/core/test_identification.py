@@ -215,3 +215,24 @@ def test_calibrated_schedule_uses_the_measured_limit():
     assert schedule.k_applied <= schedule.k_target
     schedule.set_calibration(None)
     assert schedule.k_crit_true == pytest.approx(nominal)
+
+
+def test_shipped_commissioning_scenario_is_the_plan():
+    from pathlib import Path
+
+    import yaml
+    from strip_line.scenario import load_scenario
+
+    import strip_line
+    path = Path(strip_line.__file__).parent / 'scenarios' / 'commissioning.yaml'
+    assert yaml.safe_load(path.read_text()) == CommissioningPlan().scenario()
+    scenario = load_scenario(path)
+    assert scenario.start_parameters['gain_scheduler'] == {'margin': 0.01}
+    assert scenario.start_parameters['strip_ppf_controller'] == {'k_ppf': 0.0, 'k_int': 0.0}
+    forces = [a.parameters['test_force.n'] for a in scenario.actions
+              if 'test_force.n' in a.parameters]
+    assert max(abs(f) for v in forces for f in v) == 2.0
+    assert all(sum(1 for f in v if f) <= 1 for v in forces)  # one actuator at a time
+    # the gain is never raised: no event sets a margin, k_ppf or k_int
+    assert not any(set(a.parameters) & {'margin', 'k_ppf', 'k_int'} for a in scenario.actions)
+    assert sorted({round(s.end_n) for s in scenario.segments}) == [8826, 12749]

@@ -234,3 +234,17 @@ def test_realtime_scheduling_prefixes(monkeypatch, capsys):
     assert 'not permitted' in capsys.readouterr().out
     assert cli._fifo_prefixes(0) == {}
     assert load_config(None)['line']['fifo_priority'] == 50
+
+
+def test_start_parameters_are_merged_over_the_config():
+    from strip_line.config import ConfigError, load_config, with_start_parameters
+    sc = parse_scenario({'duration_s': 5, 'parameters': {'gain_scheduler': {'margin': 0.01}},
+                         'events': [{'at_s': 1.0, 'log': 'x'}]})
+    cfg = with_start_parameters(load_config(), sc.start_parameters, 'sc.yaml')
+    assert cfg['parameters']['gain_scheduler']['margin'] == 0.01
+    assert cfg['parameters']['gain_scheduler']['tension_min_n'] == \
+        load_config()['parameters']['gain_scheduler']['tension_min_n']
+    with pytest.raises(ConfigError, match='sc.yaml: unknown parameters.bogus'):
+        with_start_parameters(load_config(), {'bogus': {'a': 1}}, 'sc.yaml')
+    with pytest.raises(ScenarioError, match='parameters must map'):
+        parse_scenario({'duration_s': 5, 'parameters': {'strip_sim': 3}})

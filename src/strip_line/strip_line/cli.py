@@ -26,7 +26,14 @@ import time
 from pathlib import Path
 
 from . import live_view, ros_tools
-from .config import ConfigError, default_scenario_path, load_config, node_specs, params_file_text
+from .config import (
+    ConfigError,
+    default_scenario_path,
+    load_config,
+    node_specs,
+    params_file_text,
+    with_start_parameters,
+)
 from .process import Child, ProcessManager
 from .scenario import ScenarioError, load_scenario
 
@@ -95,6 +102,7 @@ def main(argv=None) -> int:
         clock = args.clock or cfg['line'].get('clock', 'lockstep')
         scenario_path = Path(args.scenario) if args.scenario else default_scenario_path()
         scenario = load_scenario(scenario_path)
+        cfg = with_start_parameters(cfg, scenario.start_parameters, str(scenario_path))
         specs = node_specs(cfg, clock, str(scenario_path.resolve()))
     except (ConfigError, ScenarioError) as exc:
         print(f'strip-line: error: {exc}', file=sys.stderr)

@@ -160,6 +160,16 @@ def load_config(path=None) -> dict:
     return cfg
 
 
+def with_start_parameters(cfg: dict, parameters: dict, source: str) -> dict:
+    """The configuration with a scenario's start ``parameters:`` merged over it
+    (validated like a config file's; ConfigError naming ``source``)."""
+    if not parameters:
+        return cfg
+    out = _merge(cfg, {'parameters': parameters})
+    validate(out, source)
+    return out
+
+
 def validate(cfg: dict, source: str) -> None:
     line = cfg.get('line') or {}
     for key, value in line.items():

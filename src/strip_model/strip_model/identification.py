@@ -644,12 +644,25 @@ class CommissioningPlan:
             t += self.dwell_s
         return tensions, changes, round(t + 1.0, 6)
 
-    def scenario(self, name: str = 'commissioning', description: str = '') -> dict:
-        """The plan as a strip-line scenario mapping (strip_line.scenario)."""
+    def scenario(self, name: str = 'commissioning', description: str = '',
+                 ambient_air_knife: bool = True) -> dict:
+        """The plan as a strip-line scenario mapping (strip_line.scenario).
+
+        Start parameters: PPF and flatness off at the controllers, the gain scheduler at
+        its lowest margin (0.01: 1 % of the model's limit; its guard keeps watching),
+        the plant's test-force edges; ``ambient_air_knife`` turns the simulated air knife
+        on (the excitation the quiet stretches need to show the modes; a real line has
+        its own).
+        """
         tensions, changes, duration = self.timeline()
-        events = [{'at_s': 0.0, 'set': {'plant': {'test_force.ramp_s': self.ramp_s}},
-                   'log': 'commissioning: control off, test force edges '
-                          f'{self.ramp_s:g} s'}]
+        plant = {'test_force.ramp_s': self.ramp_s}
+        if ambient_air_knife:
+            plant['air_knife.enabled'] = True
+        start = {'strip_sim': plant,
+                 'strip_ppf_controller': {'k_ppf': 0.0, 'k_int': 0.0},
+                 'gain_scheduler': {'margin': 0.01}}
+        events = [{'at_s': 0.0, 'log': 'commissioning: control off (scheduler margin 0.01, '
+                   f'k_int 0), test force edges {self.ramp_s:g} s'}]
         steps = sorted([(c.time_s, 'force', c) for c in changes[1:]]
                        + [(at, 'tension', (tn, r)) for at, tn, r in tensions],
                        key=lambda e: (e[0], e[1] != 'tension'))
@@ -668,7 +681,7 @@ class CommissioningPlan:
         if description:
             out['description'] = description
         out.update({'duration_s': duration, 'initial_tension_n': round(self.tensions_n[0], 3),
-                    'events': events})
+                    'parameters': start, 'events': events})
         return out
 
 

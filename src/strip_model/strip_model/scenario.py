@@ -16,7 +16,10 @@ A scenario file (YAML) is a timeline in simulated seconds::
 controller node of the arrangement), ``scheduler``, or an absolute node name
 ('/strip_sim').  Each event may carry a ``log`` text.  Tensions are in kgf or N
 (``tension_n``); the scenario node publishes the tension on /strip/tension in N.
-"""
+"""  An optional top-level ``parameters:`` (the form of the line
+configuration's: node kind -> parameters) is merged over the configuration before the
+nodes start, so a scenario that needs a start state (commissioning: control off, the
+gain scheduler at its lowest margin) has it from the first sample.
 
 from __future__ import annotations
 
@@ -65,6 +68,7 @@ class Scenario:
     logs: tuple = ()  # (at_s, text)
     source: str = ''
     extra: dict = field(default_factory=dict)
+    start_parameters: dict = field(default_factory=dict)  # node kind -> parameters
 
     def tension_at(self, t_s: float) -> float:
         """Scheduled line tension [N] at simulated time t [s]."""
@@ -132,7 +136,7 @@ def parse_scenario(data, source: str = '<scenario>') -> Scenario:
         raise ScenarioError(f'{source}: a scenario must be a mapping with duration_s and '
                             'events')
     unknown = set(data) - {'name', 'description', 'duration_s', 'initial_tension_kgf',
-                           'initial_tension_n', 'events'}
+                           'initial_tension_n', 'events', 'parameters'}
     if unknown:
         raise ScenarioError(f'{source}: unknown key(s) {sorted(unknown)}')
     if 'duration_s' not in data:
@@ -195,10 +199,15 @@ def parse_scenario(data, source: str = '<scenario>') -> Scenario:
             logs.append((at, str(item['log'])))
         if target_n is None and 'set' not in item and 'log' not in item:
             raise ScenarioError(f'{where}: does nothing (give a tension, set or log)')
+    start = data.get('parameters') or {}
+    if not isinstance(start, dict) or not all(
+            isinstance(k, str) and isinstance(v, dict) for k, v in start.items()):
+        raise ScenarioError(f'{source}: parameters must map node kinds (strip_sim, '
+                            'strip_ppf_controller, gain_scheduler) to parameter mappings')
     name = str(data.get('name', Path(source).stem))
     return Scenario(name=name, duration_s=duration, initial_tension_n=initial,
                     segments=tuple(segments), actions=tuple(actions), logs=tuple(logs),
-                    source=source)
+                    source=source, start_parameters=start)
 
 
 def load_scenario(path) -> Scenario:
