@@ -30,7 +30,8 @@ N_CHANNELS = 5
 GAP_NAMES = [f'gap_{i + 1}' for i in range(N_CHANNELS)]
 ACTUATOR_NAMES = [f'actuator_{i + 1}' for i in range(N_CHANNELS)]
 KGF = 9.80665
-TOPICS = ('/strip/gaps', '/strip/force_command', '/strip/tension', '/strip/coil',
+TOPICS = ('/strip/gaps', '/strip/force_command', '/strip/force_applied', '/strip/tension',
+          '/strip/coil',
           '/parameter_events', '/diagnostics', '/strip/plant_status', '/strip/schedule')
 PLANT, SCHEDULER = '/strip_sim', '/gain_scheduler'
 
@@ -44,7 +45,8 @@ def _load(bag):
     """The streams identify needs (gaps kept even when the truth is recorded)."""
     from mcap_ros2.decoder import DecoderFactory
     rec = Recording()
-    joints = {'/strip/gaps': _Joint(), '/strip/force_command': _Joint()}
+    joints = {'/strip/gaps': _Joint(), '/strip/force_command': _Joint(),
+              '/strip/force_applied': _Joint()}
     contents, factory, decoders = [], DecoderFactory(), {}
     from strip_bag.series import _decode
     for m in iter_bag(bag, topics=set(TOPICS), reports=rec.reports, contents=contents):
@@ -140,9 +142,106 @@ def _series(joint, t0_ns):
     return t[keep], rows[keep]
 
 
+def _scenario_changes(text, ramp):
+    """[(at_s, force, ramp_s)] of the scenario's plant test-force settings."""
+    try:
+        doc = yaml.safe_load(text) or {}
+    except yaml.YAMLError:
+        return []
+    start = ((doc.get('parameters') or {}).get('strip_sim') or {})
+    ramp = float(_flat(start).get('test_force.ramp_s', ramp))
+    out = []
+    for ev in doc.get('events') or []:
+        sets = (ev or {}).get('set') or {}
+        plant = _flat(sets.get('plant') or sets.get(PLANT) or {})
+        if 'test_force.ramp_s' in plant:
+            ramp = float(plant['test_force.ramp_s'])
+        force = plant.get('test_force.n')
+        if isinstance(force, list) and len(force) == N_CHANNELS:
+            out.append((float(ev['at_s']), tuple(float(v) for v in force), ramp))
+    return out
+
+
+def _test_force_changes(rec, plant, to_t, t0_ns):
+    """The test-force timeline and how it was timed.
+
+    The plant's parameter events say what it applied; their receive times, mapped onto
+    the sample axis, can lag by a second on a loaded machine.  So the scenario's times
+    are used for the changes it scheduled (simulated time, lockstep: the plant applies a
+    change within a few samples), each checked against an event with the same force;
+    without a scenario the events' times are used.
+    """
+    from strip_model.identification import ForceChange
+    ramp = float(plant.get('test_force.ramp_s', 0.3))
+    start_force = tuple(float(v) for v in plant.get('test_force.n', [0.0] * N_CHANNELS))
+    events = []
+    for log, node, name, value in sorted(rec.parameters, key=lambda p: p[0]):
+        if node.rstrip('/') != PLANT:
+            continue
+        if name == 'test_force.ramp_s' and isinstance(value, (int, float)):
+            ramp = float(value)
+        elif name == 'test_force.n' and isinstance(value, list) and len(value) == N_CHANNELS:
+            force = tuple(float(v) for v in value)
+            last = events[-1][1] if events else start_force
+            if force != last:  # the declaration at start repeats the value
+                events.append((max(float(to_t(log)), 0.0), force, ramp))
+    text = rec.attachments.get('scenario.yaml', b'').decode(errors='replace')
+    planned = _scenario_changes(text, ramp) if text else []
+    changes = [ForceChange(0.0, start_force, 0.0)]
+    if planned and t0_ns < 1e15:  # lockstep: at_s is simulated time, like the stamps
+        offset = t0_ns * 1e-9
+        remaining = list(events)
+        for at, force, r in planned:
+            if force == changes[-1].force_n:
+                continue
+            match = next((i for i, e in enumerate(remaining) if e[1] == force), None)
+            if match is None:
+                raise BagError(f'the scenario sets test_force.n = {list(force)} at {at:g} s '
+                               'but the plant never reported it (no parameter event): the '
+                               'test force did not reach the plant')
+            remaining = remaining[match + 1:]
+            changes.append(ForceChange(max(at - offset, 0.0), force, r))
+        return changes, 'scenario times (checked against the plant parameter events)'
+    for t, force, r in events:
+        changes.append(ForceChange(t, force, r))
+    return changes, 'parameter-event receive times'
+
+
+def _edges_from_applied(changes, t, extra):
+    """Time each change where the applied force (minus the commands) passes half-way from
+    the old to the new test force, less half the ramp: when the plant applied it.
+
+    The scheduled times (scenario or parameter events) only bound it: a starved
+    scenario node or recorder can be a second late on a loaded machine.  Raises BagError
+    when a change never shows in the applied force (it did not reach the actuators).
+    """
+    from strip_model.identification import ForceChange
+    out = [changes[0]]
+    for i, c in enumerate(changes[1:], start=1):
+        prev = np.asarray(changes[i - 1].force_n)
+        new = np.asarray(c.force_n)
+        j = int(np.argmax(np.abs(new - prev)))
+        step = new[j] - prev[j]
+        if abs(step) < 1e-6:
+            out.append(c)
+            continue
+        start = max(c.time_s - 0.05, out[-1].time_s + 0.01)
+        end = (changes[i + 1].time_s if i + 1 < len(changes) else t[-1]) + 3.0
+        sel = (t >= start) & (t <= end)
+        frac = (extra[sel, j] - prev[j]) / step
+        hit = np.flatnonzero(frac >= 0.5)
+        if not hit.size:
+            raise BagError(f'the test force change to {list(c.force_n)} N (scheduled at '
+                           f'{c.time_s:.2f} s) never shows in /strip/force_applied: it did '
+                           f'not reach actuator {j + 1}')
+        t_mid = float(t[sel][hit[0]])
+        out.append(ForceChange(max(t_mid - 0.5 * c.ramp_s, 0.0), c.force_n, c.ramp_s))
+    return out
+
+
 def read_commissioning(path):
     """(ExcitationData, context dict) from a commissioning bag; BagError if unusable."""
-    from strip_model.identification import ExcitationData, ForceChange
+    from strip_model.identification import ExcitationData
     bag = open_bag(path)
     rec, joints = _load(bag)
     gaps = joints['/strip/gaps']
@@ -167,18 +266,14 @@ def read_commissioning(path):
             if ok.any():
                 idx = np.clip(np.searchsorted(tc[ok], t, side='right') - 1, 0, ok.sum() - 1)
                 command[:, j] = np.where(t >= tc[ok][0], cmd[ok][idx, j], 0.0)
-    # the test force: start value, then every change the plant acknowledged
-    ramp = float(plant.get('test_force.ramp_s', 0.3))
-    start_force = plant.get('test_force.n', [0.0] * N_CHANNELS)
-    changes = [ForceChange(0.0, tuple(float(v) for v in start_force), 0.0)]
-    for log, node, name, value in sorted(rec.parameters, key=lambda p: p[0]):
-        if node.rstrip('/') != PLANT:
-            continue
-        if name == 'test_force.ramp_s' and isinstance(value, (int, float)):
-            ramp = float(value)
-        elif name == 'test_force.n' and isinstance(value, list) and len(value) == N_CHANNELS:
-            changes.append(ForceChange(float(to_t(log)), tuple(float(v) for v in value),
-                                       ramp))
+    changes, timing = _test_force_changes(rec, plant, to_t, t0_ns)
+    fa = joints['/strip/force_applied']
+    if fa.stamps and len(changes) > 1:
+        ta, applied = _series(fa, t0_ns)
+        held = np.zeros_like(applied) if command is None else np.array(
+            [np.interp(ta, t, command[:, j]) for j in range(N_CHANNELS)]).T
+        changes = _edges_from_applied(changes, ta, applied - held)
+        timing = 'the applied force (/strip/force_applied): ' + timing
     tension = sorted((float(to_t(log)), float(v)) for log, v in
                      rec.scalars.get('/strip/tension', []) if isinstance(v, float))
     if not tension:
@@ -192,24 +287,33 @@ def read_commissioning(path):
     roll_hz = None
     if plant.get('eccentricity.enabled', True):
         roll_hz = float(plant.get('eccentricity.frequency_hz', 5.0))
-    faults = []
+    # faults that spoil the identification: the plant's errors (a sensor fault, a
+    # contact), a guard trip; other nodes' errors (a controller's late input in a loaded
+    # lockstep run: its command is recorded either way) are listed as warnings
+    faults, warnings = [], []
     span = (changes[1].time_s if len(changes) > 1 else 0.0, float(t[-1]))
     for log, topic, level, name, message, kv in rec.events:
         ts = float(to_t(log))
+        if not span[0] <= ts <= span[1]:
+            continue
         contact = str(kv.get('contact', '')).lower() not in ('', 'none', 'false', '0')
-        tripped = str(kv.get('guard_state', kv.get('guard', ''))).lower() in ('tripped',
-                                                                              'trip')
-        if span[0] <= ts <= span[1] and (level >= 2 or contact or tripped):
+        tripped = str(kv.get('guard_tripped', '')).lower() == 'true'
+        plant_error = level >= 2 and ('strip_sim' in (name or '') or topic ==
+                                      '/strip/plant_status')
+        if contact or tripped or plant_error:
             faults.append((ts, name or topic, message))
+        elif level >= 2:
+            warnings.append((ts, name or topic, message))
     data = ExcitationData(t, y, command, changes, tension)
     context = {'bag': str(bag.path), 'files': [f.name for f in bag.files],
                'damage': describe_damage(rec.reports), 'faults': faults,
+               'warnings': warnings,
                'nominal_gap_m': nominal_gap, 'width_m': width, 'thickness_m': thickness,
                'k_neg_model_n_per_m': _scheduler_k_neg(sched),
                'scheduler_parameters_found': bool(sched_found), 'roll_hz': roll_hz,
                'plant_actuator_model': plant.get('actuator_model'),
                'counts': dict(rec.counts), 'sample_period_s': float(np.median(np.diff(t))),
-               'command_recorded': command is not None}
+               'command_recorded': command is not None, 'timing': timing}
     return data, context
 
 
@@ -308,6 +412,10 @@ def identify(path, out=None, roll_hz=None):
                                        'thickness_m': ctx['thickness_m'],
                                        'k_neg_n_per_m': ctx['k_neg_model_n_per_m']},
         'roll_hz': ctx['roll_hz'], 'command_recorded': ctx['command_recorded'],
+        'test_force_timing': ctx['timing'],
+        'warnings': [{'time_s': ts, 'source': src, 'message': msg}
+                     for ts, src, msg in ctx['warnings'][:50]],
+        'warning_count': len(ctx['warnings']),
         'tensions': tensions, 'modes': modes,
         'fit': {'names': list(fit.names), 'values': [
                     *cal.negative_stiffness_n_per_m, cal.tension_reading_scale,
@@ -437,6 +545,7 @@ def _write_report(result, cal, fit, out, plots):
              f'- roll tone fitted out at {result["roll_hz"]} Hz; controller commands '
              + ('included in the force' if result['command_recorded'] else 'not recorded '
                 '(control off assumed)'),
+             f'- test-force changes timed by {result["test_force_timing"]}',
              f'- calibration: `{result["calibration_file"]}` (gain_scheduler parameter '
              '`model_calibration_file`)', '',
              '## Stability limit', '', '| tension reading | true tension (fit) | K_crit '
@@ -487,6 +596,11 @@ def _write_report(result, cal, fit, out, plots):
                                                     m['nominal'][:6]) + ' Hz',
                   '  - calibrated model: ' + ', '.join(f'{x["frequency_hz"]:.2f}' for x in
                                                        m['calibrated'][:6]) + ' Hz']
+    if result['warning_count']:
+        first = result['warnings'][0]
+        lines += ['', f'{result["warning_count"]} ERROR report(s) of other nodes during the '
+                  f'test (not faults of the plant; the first: {first["source"]} at '
+                  f'{first["time_s"]:.2f} s: {first["message"]}).']
     lines += ['', '## Plots', '']
     lines += [f'![{p.stem}]({p.name})' for p in plots]
     (out / 'report.md').write_text('\n'.join(lines) + '\n')
