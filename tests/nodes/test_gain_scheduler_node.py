@@ -242,3 +242,34 @@ def test_bad_configuration_exits_with_one_line(ros_env):
                           timeout=60)
     assert proc.returncode == 2
     assert 'margin' in proc.stderr and 'Traceback' not in proc.stderr
+
+
+def test_model_calibration_file_sets_the_measured_limit(line, tmp_path):
+    from strip_model.calibration import ModelCalibration
+    cal = ModelCalibration(negative_stiffness_n_per_m=(300.0, 250.0, 350.0, 200.0, 280.0),
+                           tension_reading_scale=1.04, thickness_scale=0.97)
+    good = cal.save(tmp_path / 'calibration.yaml')
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('format: strip-stabilizer-calibration/1\nthickness_scale: 1.0\n')
+    ln = line(FAST + [Parameter('magnet_negative_stiffness_n_per_m', value=563.0)])
+    ln.send_tension(T800)
+    nominal = expected_gain(T800, k_neg=563.0)
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(nominal, rel=1e-9)), ln.state()
+    node = ln.scheduler
+    result = node.set_parameters([Parameter('model_calibration_file', value=str(bad))])[0]
+    assert not result.successful and 'negative_stiffness_n_per_m is required' in result.reason
+    result = node.set_parameters([Parameter('model_calibration_file',
+                                            value=str(tmp_path / 'missing.yaml'))])[0]
+    assert not result.successful and 'cannot read' in result.reason
+    assert ln.k_ppf() == pytest.approx(nominal, rel=1e-9)  # a refused file changes nothing
+    assert node.set_parameters([Parameter('model_calibration_file', value=str(good))])[0] \
+        .successful
+    grid = math.floor(T800 / 10.0 + 1e-9) * 10.0
+    calibrated = 0.8 * cal.k_crit(StripParameters(), grid)  # k_neg is in the calibration
+    assert abs(calibrated / nominal - 1) > 0.03
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(calibrated, rel=1e-9)), ln.state()
+    assert ln.spin_until(lambda: ln.latest().get('model_calibration') == str(good))
+    assert float(ln.latest()['k_neg']) == 0.0
+    # back to the nominal model
+    assert node.set_parameters([Parameter('model_calibration_file', value='')])[0].successful
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(nominal, rel=1e-9)), ln.state()

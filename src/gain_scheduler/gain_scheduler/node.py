@@ -24,6 +24,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, Float64MultiArray
 from std_srvs.srv import Trigger
 from strip_model.actuator import electromagnet_negative_stiffness
+from strip_model.calibration import load_calibration
 from strip_model.guard import GuardSettings, InstabilityGuard
 from strip_model.params import StripParameters
 from strip_model.schedule import GainSchedule, ScheduleSettings, StabilityLimits
@@ -65,12 +66,15 @@ def guard_settings(values: dict) -> GuardSettings:
 
 
 def settings_problem(values: dict) -> str:
-    """'' when the schedule and guard settings can be built from ``values``, else why
-    (k_neg of the electromagnet model can leave its range)."""
+    """'' when the schedule and guard settings can be built from ``values`` and the
+    calibration file (if any) reads and validates, else why (k_neg of the electromagnet
+    model can leave its range)."""
     try:
         schedule_settings(values)
         guard_settings(values)
-    except ValueError as exc:
+        if values.get('model_calibration_file'):
+            load_calibration(values['model_calibration_file'])
+    except ValueError as exc:  # CalibrationError is a ValueError
         return str(exc)
     return ''
 
@@ -99,7 +103,10 @@ class GainSchedulerNode(Node):
         self._guard = InstabilityGuard(guard_settings(self._values))
         params = StripParameters(width_m=self._values['width_m'],
                                  thickness_m=self._values['thickness_m'])
-        self._limits = StabilityLimits(self._values['tension_resolution_n'])
+        path = self._values['model_calibration_file']
+        self._calibration = load_calibration(path) if path else None
+        self._limits = StabilityLimits(self._values['tension_resolution_n'],
+                                       calibration=self._calibration)
         self.schedule = GainSchedule(settings, params, self._limits)
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix='k_crit')
         # background fill of the cache in its own thread: never queues ahead of a request
@@ -139,6 +146,13 @@ class GainSchedulerNode(Node):
             f'gain scheduler for {names}: initial K_PPF {d.k_applied:.1f} N/m (margin '
             f'{d.margin:g} x (K_crit {d.k_crit:.1f} - k_neg {d.k_neg:.1f}) N/m at the lowest '
             f'tension {d.tension_used_n:.1f} N)')
+        if self._calibration is not None:
+            c = self._calibration
+            self.get_logger().info(
+                f'model calibration {path}: negative stiffness '
+                f'{", ".join(f"{k:.0f}" for k in c.negative_stiffness_n_per_m)} N/m, tension '
+                f'reading scale {c.tension_reading_scale:.4f}, thickness scale '
+                f'{c.thickness_scale:.4f}')
         self._publish_schedule(force=True)
 
     # --- parameters --------------------------------------------------------------------
@@ -146,6 +160,10 @@ class GainSchedulerNode(Node):
         if not changed:
             return
         before = self.schedule.k_applied
+        if 'model_calibration_file' in changed:  # validated by settings_problem
+            path = self._values['model_calibration_file']
+            self._calibration = load_calibration(path) if path else None
+            self.schedule.set_calibration(self._calibration)  # limit at the tension in use
         self.schedule.set_settings(schedule_settings(self._values))
         trip = self._guard.trip
         self._guard = InstabilityGuard(guard_settings(self._values), trip=trip)
@@ -347,6 +365,7 @@ class GainSchedulerNode(Node):
                       guard_tripped=self._guard.tripped,
                       guard_reason=self._guard.trip.reason if self._guard.tripped else '',
                       event=d.event, rejected_tensions=self._rejected_tensions,
+                      model_calibration=self._values['model_calibration_file'] or 'none',
                       guard_samples=self._guard_samples,
                       controllers_acked=json.dumps({link.name: link.acked
                                                     for link in self._links}),

@@ -78,6 +78,23 @@ def _load(bag):
     return rec, joints
 
 
+def read_statuses(path, topics=('/strip/plant_status', '/strip/schedule')):
+    """[(topic, key-values)] of the DiagnosticStatus messages on ``topics``, in order
+    (reads only those topics: quick on a long recording)."""
+    from mcap_ros2.decoder import DecoderFactory
+
+    from strip_bag.series import _decode
+    bag = open_bag(path)
+    contents, factory, decoders, out = [], DecoderFactory(), {}, []
+    for m in iter_bag(bag, topics=set(topics), contents=contents):
+        try:
+            msg = _decode(m, contents[-1], factory, decoders)
+        except Exception:  # noqa: BLE001 - skipped like the analysis skips it
+            continue
+        out.append((m.topic, {kv.key: kv.value for kv in msg.values}))
+    return out
+
+
 def _snapshot(rec, node):
     """A node's parameters from the recorder's snapshot (or the final file), flat."""
     name = node.strip('/')

@@ -16,10 +16,11 @@ A scenario file (YAML) is a timeline in simulated seconds::
 controller node of the arrangement), ``scheduler``, or an absolute node name
 ('/strip_sim').  Each event may carry a ``log`` text.  Tensions are in kgf or N
 (``tension_n``); the scenario node publishes the tension on /strip/tension in N.
-"""  An optional top-level ``parameters:`` (the form of the line
-configuration's: node kind -> parameters) is merged over the configuration before the
-nodes start, so a scenario that needs a start state (commissioning: control off, the
-gain scheduler at its lowest margin) has it from the first sample.
+An optional top-level ``parameters:`` (the form of the line configuration's: node kind
+-> parameters) is merged over the configuration before the nodes start, so a scenario
+that needs a start state (commissioning: control off, the gain scheduler at its lowest
+margin) has it from the first sample.
+"""
 
 from __future__ import annotations
 

@@ -83,6 +83,9 @@ SCHEDULER_SCHEMA = Schema('gain_scheduler', (
           'at the trip', low=0.0, high=1.0, field='trip_gain_fraction'),
     same_quantity(q.NOMINAL_GAP_M),
     q.STATUS_PERIOD_S,
+    Param('model_calibration_file', '', 'commissioning calibration (strip-bag identify, '
+          'docs/commissioning.md): K_crit from the measured model, its negative stiffness '
+          "included (replaces k_neg); '' = the nominal model", type='str'),
 ), rules=(
     Rule(('controller_nodes',), 'controller_nodes distinct, non-empty names',
          _controller_names),
