@@ -62,7 +62,9 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
     adds strip_status (line status, diagnostics aggregation); 'notrend' runs the
     controller without its /strip/gap_trend blocks (the cost of the line status on the
     loop is the difference); 'foxglove' adds the line's Foxglove server (strip-bag live)
-    with no client, 'foxglove_client' the server and one full-rate client."""
+    with no client, 'foxglove_client' the server and one full-rate client; 'opcua'
+    adds strip_opcua with two clients (their own processes) subscribed to every
+    variable at 100 ms over Basic256Sha256."""
     from strip_line.config import nest
     from strip_line.process import Child, ProcessManager
     foxglove = ('client' if 'foxglove_client' in extras else
@@ -85,6 +87,12 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
         nodes['strip_ppf_controller'][1]['trend_block_samples'] = 0
     if 'status' in extras:
         nodes['strip_status'] = ('strip_status', {'use_sim_time': True})
+    clients = []
+    if 'opcua' in extras:
+        opcua_port = _opcua_setup(tmp)
+        nodes['strip_opcua'] = ('strip_opcua', {'use_sim_time': True, 'port': opcua_port,
+                                                'pki_dir': str(tmp / 'pki'),
+                                                'users_file': str(tmp / 'users.yaml')})
     params = tmp / 'params.yaml'
     params.write_text(yaml.safe_dump({f'/{n}': {'ros__parameters': nest(p)}
                                       for n, (_, p) in nodes.items()}))
@@ -136,6 +144,15 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
         # warm up: controllers answering, 3 s of running
         spin_until(lambda: statuses and float(statuses[-1][1]['sim_time_s']) > 3.0
                    and statuses[-1][1]['timed_out_channels'] == 'none', 120)
+        if 'opcua' in extras:  # two clients subscribed to every variable, 100 ms
+            for k in range(2):
+                clients.append(subprocess.Popen(
+                    [sys.executable, str(Path(__file__).parent / 'opcua_client.py'),
+                     f'opc.tcp://127.0.0.1:{opcua_port}/strip-stabilizer/',
+                     str(tmp / 'client_cert.der'), str(tmp / 'client_key.pem'), 'bench',
+                     'bench-password', str(seconds + 10)], stdout=subprocess.PIPE, text=True,
+                    env=env))
+            spin_until(lambda: False, 8.0)  # connect, browse, subscribe
         t0 = time.monotonic()
         sim0 = float(statuses[-1][1]['sim_time_s'])
         cpu0 = {c.name: cpu_seconds(c.pid) for c in pm.children}
@@ -148,7 +165,11 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
         window = [s for _, s in statuses[n0:]]
         sim1 = float(statuses[-1][1]['sim_time_s'])
         dead = [c.name for c in pm.exited()]
+        client_figures = [json.loads(c.communicate(timeout=60)[0] or '{}') for c in clients]
     finally:
+        for c in clients:
+            if c.poll() is None:
+                c.kill()
         ex.remove_node(node)
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)
@@ -181,6 +202,7 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
         'foxglove': foxglove,
         'foxglove_client_msgs_per_s': round(client['messages'] / client['seconds'], 1)
         if client and client['seconds'] else None,
+        'opcua_clients': client_figures if 'opcua' in extras else None,
     }
 
 
@@ -189,6 +211,28 @@ def _free_port() -> int:
     with socket.socket() as sock:
         sock.bind(('127.0.0.1', 0))
         return sock.getsockname()[1]
+
+
+def _opcua_setup(tmp: Path) -> int:
+    """A user and a trusted client certificate for the bench clients; a free port."""
+    import asyncio
+    import socket
+
+    from asyncua.crypto.cert_gen import setup_self_signed_certificate
+    from cryptography.x509.oid import ExtendedKeyUsageOID
+    from strip_opcua.users import UserStore
+    store = UserStore()
+    store.add('bench', 'viewer', 'bench-password')
+    store.save(tmp / 'users.yaml')
+    cert, key = tmp / 'client_cert.der', tmp / 'client_key.pem'
+    asyncio.run(setup_self_signed_certificate(
+        key, cert, 'urn:strip-stabilizer:bench-client', 'localhost',
+        [ExtendedKeyUsageOID.CLIENT_AUTH], {'commonName': 'bench client'}))
+    (tmp / 'pki' / 'trusted').mkdir(parents=True)
+    shutil.copy(cert, tmp / 'pki' / 'trusted' / 'bench_client.der')
+    with socket.socket() as s:
+        s.bind(('127.0.0.1', 0))
+        return s.getsockname()[1]
 
 
 def median_of(runs: list[dict]) -> dict:
@@ -216,7 +260,7 @@ def main() -> int:
     ap.add_argument('--variants', default='all',
                     help="comma list of mode:sched[:extra+extra], e.g. "
                          "'realtime:normal:notrend,realtime:normal:status'; extras: status, "
-                         "notrend, foxglove, foxglove_client")
+                         "notrend, foxglove, foxglove_client, opcua")
     ap.add_argument('--foxglove', action='store_true',
                     help='each variant with the Foxglove server: no client, and one '
                     'client subscribed to everything at full rate')
@@ -224,8 +268,8 @@ def main() -> int:
     fifo_ok = not args.no_fifo and shutil.which('chrt') is not None and subprocess.run(
         ['chrt', '-f', '50', 'true'], capture_output=True).returncode == 0
     if args.variants == 'all':
-        variants = [('realtime', 'normal', ()), ('realtime', 'normal', ('notrend',)),
-                    ('realtime', 'normal', ('status',))] + \
+        variants = [('realtime', 'normal', ('notrend',)), ('realtime', 'normal', ('status',)),
+                    ('realtime', 'normal', ('status', 'opcua'))] + \
             [('realtime', 'fifo', ())] * fifo_ok + \
             [('lockstep', 'normal', ())]  # strip-line runs lockstep without SCHED_FIFO
     else:

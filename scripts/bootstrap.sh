@@ -6,7 +6,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 venv="$root/.venv"
 stamp="$venv/.bootstrap-stamp"
-packages=(strip_model strip_ros_common strip_sim strip_ppf_controller gain_scheduler strip_bag strip_line)
+packages=(strip_model strip_ros_common strip_sim strip_ppf_controller gain_scheduler strip_bag strip_line strip_opcua)
 present=()
 for p in "${packages[@]}"; do [ -f "$root/src/$p/setup.py" ] && present+=("$p"); done
 want="$( (cat "$root/requirements.lock"; for p in "${present[@]}"; do cat "$root/src/$p/setup.py" "$root/src/$p/package.xml"; done) | sha256sum | cut -d' ' -f1)"

@@ -27,6 +27,7 @@ from pathlib import Path
 
 from . import live_view, ros_tools
 from .config import (
+    NON_CRITICAL,
     ConfigError,
     default_scenario_path,
     load_config,
@@ -163,6 +164,7 @@ def run(cfg, clock, scenario, scenario_path, specs, args) -> int:
     old_term = signal.signal(signal.SIGTERM, on_signal)
     code = EXIT_OK
     dead_reported = set()
+    off_path_exited = set()  # NON_CRITICAL processes that ended: reported, not fatal
     monitor = node = ctx = executor = None
     fifo = _fifo_prefixes(line.get('fifo_priority', 0)) if clock == 'realtime' else {}
     try:
@@ -210,7 +212,14 @@ def run(cfg, clock, scenario, scenario_path, specs, args) -> int:
                     c.expected_exit = True
                     _say(f'warning: the Foxglove server stopped (code {c.poll()}); the line '
                          'runs on without it' + ''.join(f'\n    | {t}' for t in c.tail(2)))
-            died = [c for c in pm.exited() if c.name not in dead_reported]
+            died = [c for c in pm.exited()
+                    if c.name not in dead_reported and c.name not in off_path_exited]
+            for c in [c for c in died if c.name in NON_CRITICAL]:
+                off_path_exited.add(c.name)
+                _say(f'warning: {c.name} (pid {c.pid}) exited with code {c.poll()}; it is off '
+                     'the control path: the line goes on' +
+                     ''.join(f'\n    | {t}' for t in c.tail(4)))
+            died = [c for c in died if c.name not in NON_CRITICAL]
             for c in died:
                 dead_reported.add(c.name)
                 _say(f'error: node {c.name} (pid {c.pid}) exited with code {c.poll()}'
@@ -236,7 +245,7 @@ def run(cfg, clock, scenario, scenario_path, specs, args) -> int:
         signal.signal(signal.SIGTERM, old_term)
     bad = {n: c for n, c in codes.items()
            if c not in (0, -signal.SIGINT, 130) and n not in dead_reported
-           and n != live_view.NAME}
+           and n != live_view.NAME and n not in off_path_exited}
     if code == EXIT_OK and bad:
         for n, c in bad.items():
             _say(f'error: node {n} stopped with code {c} (see {log_dir / (n + ".log")})')

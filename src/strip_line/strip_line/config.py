@@ -40,19 +40,24 @@ CLOCKS = ('lockstep', 'realtime')
 ARRANGEMENTS = ('single', 'per_channel')
 ON_EXIT = ('stop', 'continue')
 NODE_KINDS = ('strip_sim', 'strip_ppf_controller', 'gain_scheduler', 'strip_scenario',
-              'strip_status')
+              'strip_status', 'strip_opcua')
 SCHEMAS = {'strip_sim': PLANT_SCHEMA, 'strip_ppf_controller': CONTROLLER_SCHEMA,
            'gain_scheduler': SCHEDULER_SCHEMA, 'strip_scenario': SCENARIO_SCHEMA}
 """The parameter schema of each node kind (strip_model.*_schema); a kind without one is
 passed through unchecked."""
 ROS_PARAMETERS = ('use_sim_time',)
 """Parameters every rclpy node declares itself."""
+TENSION_SOURCES = ('scenario', 'opcua')
+NON_CRITICAL = ('strip_opcua',)
+"""Processes off the control path: their exit is reported, the line goes on."""
 LINE_KEYS = {
     'clock': (str, CLOCKS),
     'controllers': (str, ARRANGEMENTS),
     'record': (bool, None),
     'scheduler': (bool, None),
     'status': (bool, None),
+    'opcua': (bool, None),
+    'tension_source': (str, TENSION_SOURCES),
     'bag_dir': (str, None),
     'log_dir': (str, None),
     'status_period_s': (float, (0.1, 60.0)),
@@ -280,11 +285,26 @@ def node_specs(cfg: dict, clock: str, scenario_file: str) -> list[NodeSpec]:
             if key in ctrl:  # judge force use and position as the controllers do
                 status.setdefault(key, ctrl[key])
         specs.append(NodeSpec('strip_status', 'strip_status', 'strip_status', status))
+    opcua_source = line.get('tension_source', 'scenario') == 'opcua'
+    if line.get('opcua', True):
+        sched_p = params.get('gain_scheduler', {})
+        opc = dict(params.get('strip_opcua', {}), use_sim_time=sim_time,
+                   tension_source=line.get('tension_source', 'scenario'),
+                   controller_nodes=['/' + n for n in names],
+                   scheduler_node='/gain_scheduler' if line.get('scheduler', True) else '',
+                   status_node='/strip_status' if line.get('status', True) else '')
+        for key in ('tension_min_n', 'tension_max_n'):  # SetStripData: the scheduler's range
+            if key in sched_p:
+                opc.setdefault(key, sched_p[key])
+        specs.append(NodeSpec('strip_opcua', 'strip_opcua', 'strip_opcua', opc))
+    if opcua_source:  # one publisher of /strip/tension: the OPC UA server (SetStripData)
+        specs[0].parameters['tension_reading.publish'] = False
     scen = dict(params.get('strip_scenario', {}), use_sim_time=True,
                 scenario_file=str(scenario_file))
     scen['targets.plant'] = '/strip_sim'
     scen['targets.controllers'] = ['/' + n for n in names]
     scen['targets.scheduler'] = '/gain_scheduler' if line.get('scheduler', True) else ''
+    scen['publish_tension'] = not opcua_source
     specs.append(NodeSpec('strip_scenario', 'strip_scenario', 'strip_scenario', scen))
     return specs
 

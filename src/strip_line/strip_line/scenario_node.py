@@ -50,6 +50,9 @@ class ScenarioNode(Node):
                                         'tension publishing period [s] (simulated time)')
         self.service_timeout_s = declare('service_timeout_s', 10.0,
                                          'wall time to wait for a target node [s]')
+        self.publish_tension_enabled = declare(
+            'publish_tension', True, "publish the scenario's tension (false when the line "
+            'PLC sets it through the OPC UA server: line.tension_source opcua)')
         self.fail_on_rejected = declare('fail_on_rejected', False,
                                         'exit with code 3 if a node rejected a change')
         if not path:
@@ -70,6 +73,8 @@ class ScenarioNode(Node):
             f'{len(self.scenario.segments)} tension changes')
 
     def publish_tension(self, value_n: float) -> None:
+        if not self.publish_tension_enabled:
+            return
         self.pub.publish(Float64(data=float(value_n)))
         if self.last_tension is None or abs(value_n - self.last_tension) > 0.5 * KGF_TO_N \
                 and not self.scenario.ramping(self.last_t):

@@ -17,5 +17,7 @@ SCENARIO_SCHEMA = Schema('strip_scenario', (
           low=0.1, high=600.0, read_only=True),
     Param('fail_on_rejected', False, 'exit with code 3 if a node rejected a change',
           read_only=True),
+    Param('publish_tension', True, "publish the scenario's tension (false when the line PLC "
+          'sets it through the OPC UA server: line.tension_source opcua)', read_only=True),
 ))
 """The scenario runner's parameters."""

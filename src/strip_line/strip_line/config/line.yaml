@@ -6,6 +6,10 @@ line:
   channels: [1, 2, 3, 4, 5]
   scheduler: true          # start the gain scheduler (if installed)
   status: true             # start strip_status: /strip/line_status, /diagnostics_agg
+  opcua: true              # start strip_opcua, the OPC UA server (docs/opcua.md); its exit
+                           # is reported, the line goes on
+  tension_source: scenario # scenario | opcua: who publishes /strip/tension (opcua: the
+                           # line PLC through SetStripData)
   record: true             # start `strip-bag record` into bag_dir/<timestamp>/
   bag_dir: bags
   log_dir: log             # node logs and the generated parameter file
@@ -49,3 +53,10 @@ parameters:
     tension_max_n: 14709.98  # 1500 kgf
   strip_scenario:
     tension_period_s: 0.01
+  strip_opcua:             # docs/opcua.md
+    host: 127.0.0.1
+    port: 4840
+    security_policies: [Basic256Sha256_SignAndEncrypt]
+    allow_anonymous: false
+    pki_dir: opcua/pki
+    users_file: opcua/users.yaml

@@ -1,0 +1,21 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>strip_opcua</name>
+  <version>0.1.0</version>
+  <description>OPC UA server of the strip stabilizer (asyncua): line status, channels, trends, alarms and health for plant HMIs and the line PLC; operator commands and SetStripData as methods; Basic256Sha256 and user roles. A separate process, never on the control path.</description>
+  <maintainer email="dev@strip-stabilizer.invalid">Strip stabilizer developers</maintainer>
+  <license>Apache-2.0</license>
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>strip_ros_common</exec_depend>
+  <exec_depend>strip_model</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <test_depend>python3-pytest</test_depend>
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,1 @@
+"""OPC UA server of the strip stabilizer (docs/opcua.md)."""

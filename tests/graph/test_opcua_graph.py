@@ -1,0 +1,370 @@
+"""The OPC UA server on a running line (lockstep, strip-line run, own domain and port).
+
+One line is shared by the tests of this module (module-scoped fixture): browse, values
+against the ROS topics, subscription rate, SetStripData, refusals, a failed sensor, a
+killed and restarted server, and node-opcua as an independent client.
+"""
+
+import asyncio
+import json
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'opcua'))
+from opcua_helpers import PASSWORDS, client_certificate, free_port, secure_client, write_users  # noqa: E402
+
+from strip_opcua import model  # noqa: E402
+
+pytestmark = [pytest.mark.graph, pytest.mark.slow]
+BIN = Path(sys.prefix) / 'bin'
+KGF = 9.80665
+
+
+class RosWatch:
+    """Test-side rclpy node: /strip/line_status, /strip/schedule; parameters."""
+
+    def __init__(self, domain_id):
+        import rclpy
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+        from rclpy.experimental import EventsExecutor
+
+        from strip_ros_common import qos, topics
+        self.rclpy = rclpy
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx, domain_id=domain_id)
+        self.node = rclpy.create_node('opcua_test_probe', context=self.ctx)
+        self.ex = EventsExecutor(context=self.ctx)
+        self.ex.add_node(self.node)
+        self.line, self.schedule, self.plant = {}, {}, {}
+        self.node.create_subscription(DiagnosticStatus, topics.PLANT_STATUS, lambda m: setattr(
+            self, 'plant', {kv.key: kv.value for kv in m.values}), qos.latched())
+        self.node.create_subscription(DiagnosticArray, topics.LINE_STATUS, self._on_line,
+                                      qos.latched())
+        self.node.create_subscription(DiagnosticStatus, topics.SCHEDULE, self._on_schedule,
+                                      qos.latched())
+
+    def _on_line(self, msg):
+        doc = {}
+        for st in msg.status:
+            d = {kv.key: kv.value for kv in st.values}
+            d['_message'] = st.message
+            doc[st.name] = d
+        self.line = doc
+
+    def _on_schedule(self, msg):
+        self.schedule = {kv.key: kv.value for kv in msg.values}
+
+    def spin(self, seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.ex.spin_once(timeout_sec=0.02)
+
+    def until(self, pred, timeout, what):
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            self.ex.spin_once(timeout_sec=0.05)
+            if pred():
+                return
+        raise AssertionError(f'timed out after {timeout:g} s waiting for {what}')
+
+    def set_param(self, node_name, name, value):
+        from rclpy.parameter import Parameter
+        from rclpy.parameter_client import AsyncParameterClient
+        cli = AsyncParameterClient(self.node, node_name)
+        self.until(cli.services_are_ready, 20, f'parameters of {node_name}')
+        fut = cli.set_parameters([Parameter(name, value=value)])
+        self.until(fut.done, 20, 'set_parameters')
+        return fut.result().results[0]
+
+    def close(self):
+        self.ex.remove_node(self.node)
+        self.node.destroy_node()
+        self.rclpy.try_shutdown(context=self.ctx)
+
+
+@pytest.fixture(scope='module')
+def line(module_ros_env, tmp_path_factory):
+    env, domain = module_ros_env
+    tmp = tmp_path_factory.mktemp('opcua_line')
+    port = free_port()
+    users = write_users(tmp / 'users.yaml')
+    cert, key = asyncio.run(client_certificate(tmp / 'client'))
+    (tmp / 'pki' / 'trusted').mkdir(parents=True)
+    shutil.copy(cert, tmp / 'pki' / 'trusted' / 'test_client.der')
+    config = tmp / 'line.yaml'
+    config.write_text(yaml.safe_dump({
+        'line': {'record': False, 'tension_source': 'opcua', 'log_dir': str(tmp / 'log'),
+                 'on_node_exit': 'continue'},
+        'parameters': {'strip_opcua': {'port': port, 'pki_dir': str(tmp / 'pki'),
+                                       'users_file': str(users)},
+                       'strip_sim': {'status_period_s': 0.25}}}))
+    scenario = tmp / 'scenario.yaml'
+    scenario.write_text(yaml.safe_dump({'name': 'opcua', 'duration_s': 600.0,
+                                        'initial_tension_kgf': 600, 'events': []}))
+    out = open(tmp / 'strip-line.out', 'w')
+    proc = subprocess.Popen([str(BIN / 'strip-line'), 'run', '--config', str(config),
+                             '--scenario', str(scenario), '--lockstep', '--quiet'], env=env,
+                            stdout=out, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=True, cwd=tmp)
+    watch = RosWatch(domain)
+    info = {'proc': proc, 'watch': watch, 'tmp': tmp, 'env': env,
+            'url': f'opc.tcp://127.0.0.1:{port}/strip-stabilizer/', 'cert': cert, 'key': key}
+    try:
+        watch.until(lambda: watch.line.get('line', {}).get('state') == 'running', 180,
+                    'the line status to say running')
+        yield info
+    finally:
+        watch.close()
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGINT)
+            try:
+                proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+        for p in info.get('extra', []):
+            if p.poll() is None:
+                p.kill()
+        out.close()
+
+
+def logs(line, names=('strip_sim', 'strip_status', 'strip_opcua')) -> str:
+    """The tails of the line's output and node logs, for a failure message."""
+    tmp = line['tmp']
+    text = (tmp / 'strip-line.out').read_text()[-1500:]
+    for name in names:
+        for path in (tmp / 'log').glob(f'*/{name}.log'):
+            text += f'\n--- {name}\n' + path.read_text()[-1500:]
+    return text
+
+
+def run(coro, timeout=120):
+    return asyncio.run(asyncio.wait_for(coro, timeout))
+
+
+async def _connect(line, user='plc'):
+    return await secure_client(line['url'], line['cert'], line['key'], user, PASSWORDS[user][1])
+
+
+async def _node(client, *path):
+    idx = await client.get_namespace_index(model.NAMESPACE_URI)
+    root = await client.nodes.objects.get_child(f'{idx}:{model.ROOT}')
+    return await root.get_child([f'{idx}:{p}' for p in path]) if path else root, idx
+
+
+def test_browse_the_documented_paths_and_read_what_ros_says(line):
+    watch = line['watch']
+
+    async def check():
+        client = await _connect(line, 'hmi')
+        async with client:
+            root, idx = await _node(client)
+            for var in model.VARIABLES:
+                await root.get_child([f'{idx}:{p}' for p in var.path])
+            for name in model.METHODS:
+                await root.get_child(f'{idx}:{name}')
+            watch.spin(0.3)
+            ros = watch.line
+            k_ppf = await (await _node(client, 'Scheduler', 'KPpf'))[0].read_value()
+            rms = await (await _node(client, 'Channels', 'Channel2', 'VibrationRms'))[0] \
+                .read_value()
+            state = await (await _node(client, 'Line', 'State'))[0].read_value()
+            gap = await (await _node(client, 'Channels', 'Channel2', 'Trend', 'Gap'))[0] \
+                .read_value()
+            return ros, k_ppf, rms, state, gap
+    ros, k_ppf, rms, state, gap = run(check())
+    assert state == ros['line']['state'] == 'running'
+    assert k_ppf == pytest.approx(float(ros['line']['k_ppf_n_per_m']), rel=1e-3)
+    # the same moment within one refresh: the 1 s window moves little in 0.1 s
+    assert rms == pytest.approx(float(ros['channel 2']['vibration_rms_m']), rel=0.2)
+    assert len(gap) == model.TREND_SAMPLES and all(0.0 < g < 0.03 for g in gap)
+
+
+def test_subscription_delivers_at_the_refresh_rate(line):
+    async def count():
+        client = await _connect(line, 'hmi')
+        got = []
+
+        class Handler:
+            def datachange_notification(self, node, val, data):
+                got.append(time.monotonic())
+        async with client:
+            beat, _ = await _node(client, 'Line', 'Heartbeat')
+            sub = await client.create_subscription(100, Handler())
+            await sub.subscribe_data_change([beat], sampling_interval=100)
+            await asyncio.sleep(1.0)
+            n0, t0 = len(got), time.monotonic()
+            await asyncio.sleep(4.0)
+            return (len(got) - n0) / (time.monotonic() - t0)
+    rate = run(count())
+    print(f'heartbeat notifications: {rate:.1f} per s (refresh 10 Hz)')
+    assert 5.0 <= rate <= 11.0
+
+
+def test_set_strip_data_moves_the_scheduler_and_bad_writes_change_nothing(line):
+    watch = line['watch']
+
+    async def call(*args, user='plc'):
+        client = await _connect(line, user)
+        async with client:
+            root, idx = await _node(client)
+            try:
+                out = await root.call_method(f'{idx}:SetStripData', *args)
+            except Exception as exc:  # noqa: BLE001
+                out = exc
+            last = await (await _node(client, 'Commands', 'LastResult'))[0].read_value()
+            return out, last
+    target = 800 * KGF
+    out, _ = run(call(1.2, 0.8e-3, target, 2.0))
+    assert 'tension' in out, out
+    watch.until(lambda: abs(float(watch.schedule.get('tension_n', 'nan')) - target) < 1.0, 60,
+                'the scheduler to see the new tension')
+    watch.until(lambda: watch.line['line']['line_speed_m_s'] != 'nan', 10, 'the line speed')
+    assert float(watch.line['line']['line_speed_m_s']) == 2.0
+    for args, code in [((1.2, 0.8e-3, math.nan, 2.0), 'BadOutOfRange'),
+                       ((1.2, 0.8e-3, -1.0, 2.0), 'BadOutOfRange'),
+                       ((1.2, 0.8e-3, 1e6, 2.0), 'BadOutOfRange'),
+                       ((0.5, 0.8e-3, target, 2.0), 'BadOutOfRange'),
+                       (('wide', 0.8e-3, target, 2.0), 'BadTypeMismatch')]:
+        out, last = run(call(*args))
+        assert code in type(out).__name__, (args, out)
+        assert last.startswith(code), last
+    out, _ = run(call(1.2, 0.8e-3, 1000 * KGF, 2.0, user='hmi'))   # a viewer may not
+    assert 'BadUserAccessDenied' in type(out).__name__
+    watch.spin(1.0)
+    assert abs(float(watch.schedule['tension_n']) - target) < 1.0    # nothing changed
+    assert abs(float(watch.line['line']['tension_n']) - target) < 1.0
+
+
+def test_failed_sensor_shows_on_ros_and_opcua_and_reset_brings_it_back(line):
+    watch = line['watch']
+    assert watch.set_param('/strip_sim', 'sensor.fault_channel', 3).successful
+    try:
+        _failed_sensor(line, watch)
+    finally:
+        watch.set_param('/strip_sim', 'sensor.fault_channel', 0)
+
+
+def _failed_sensor(line, watch):
+    t0 = time.monotonic()
+    watch.until(lambda: watch.line['channel 3']['state'] == 'faulted', 30,
+                'channel 3 to be faulted on /strip/line_status')
+    print(f'channel 3 faulted on /strip/line_status after {time.monotonic() - t0:.2f} s')
+    assert watch.line['channel 3']['health_name'] == 'FAILURE'
+    assert watch.line['channel 3']['_message']  # the reason
+    assert all(watch.line[f'channel {n}']['state'] == 'controlling' for n in (1, 2, 4, 5))
+
+    async def read():
+        client = await _connect(line)
+        async with client:
+            health = await (await _node(client, 'Channels', 'Channel3', 'HealthName'))[0] \
+                .read_value()
+            message = await (await _node(client, 'Channels', 'Channel3', 'Message'))[0] \
+                .read_value()
+            alarm = await (await _node(client, 'Alarms', 'Channel3', 'Active'))[0].read_value()
+            other = await (await _node(client, 'Channels', 'Channel1', 'State'))[0].read_value()
+            return health, message, alarm, other
+    health, message, alarm, other = run(read())
+    assert health == 'FAILURE' and message and alarm is True and other == 'controlling'
+    assert watch.set_param('/strip_sim', 'sensor.fault_channel', 0).successful
+
+    async def reset():
+        client = await _connect(line)
+        async with client:
+            root, idx = await _node(client)
+            await root.call_method(f'{idx}:ResetFaults')
+            return await root.call_method(f'{idx}:AcknowledgeAlarms')
+    assert 'acknowledged' in run(reset())
+    watch.until(lambda: watch.line['channel 3']['state'] == 'controlling', 30,
+                'channel 3 to control again')
+
+
+def test_killed_server_leaves_the_line_running_and_a_restarted_one_serves(line):
+    watch, tmp = line['watch'], line['tmp']
+    pids = yaml.safe_load(next((tmp / 'log').glob('*/pids.yaml')).read_text())
+    os.kill(pids['strip_opcua'], signal.SIGKILL)
+    watch.spin(0.5)
+    t_line = float(watch.plant['sim_time_s'])
+    try:
+        watch.until(lambda: float(watch.plant['sim_time_s']) > t_line + 2.0, 60,
+                    'the line to go on without the OPC UA server')
+    except AssertionError as exc:
+        raise AssertionError(f'{exc}\n{logs(line)}') from None
+    assert line['proc'].poll() is None, logs(line)
+    params = next((tmp / 'log').glob('*/params.yaml'))
+    log = tmp / 'restarted_opcua.log'
+    with open(log, 'w') as out:
+        restarted = subprocess.Popen([str(BIN / 'strip_opcua'), '--ros-args', '--params-file',
+                                      str(params), '-r', '__node:=strip_opcua'],
+                                     env=line['env'], cwd=tmp, stdout=out,
+                                     stderr=subprocess.STDOUT)
+    line.setdefault('extra', []).append(restarted)
+
+    async def read():
+        error = None
+        for _ in range(60):
+            try:
+                client = await _connect(line, 'hmi')
+                async with client:
+                    node, _ = await _node(client, 'Line', 'State')
+                    await asyncio.sleep(0.5)
+                    return await node.read_value()
+            except Exception as exc:  # noqa: BLE001 - not serving yet: retry
+                error = exc
+                await asyncio.sleep(1.0)
+        raise AssertionError(f'the restarted server did not serve: {error!r}; '
+                             f'{log.read_text()[-1500:]}')
+    assert run(read(), timeout=120) == 'running'
+
+
+def _node_opcua(tmp: Path):
+    """Path of an installed node-opcua-client (npm), or a skip with the reason."""
+    node, npm = shutil.which('node'), shutil.which('npm')
+    if node is None or npm is None:
+        pytest.skip('Node.js/npm not installed: the node-opcua client test needs them')
+    cache = Path(os.environ.get('STRIP_NODE_OPCUA_DIR', Path(sys.prefix) / 'node_opcua'))
+    if not (cache / 'node_modules' / 'node-opcua-client').exists():
+        cache.mkdir(parents=True, exist_ok=True)
+        (cache / 'package.json').write_text(json.dumps(
+            {'private': True, 'dependencies': {'node-opcua-client': '2.182.2'}}))
+        proc = subprocess.run([npm, 'install', '--no-audit', '--no-fund'], cwd=cache,
+                              capture_output=True, text=True, timeout=600)
+        if proc.returncode != 0:
+            pytest.skip(f'npm install node-opcua-client failed (no registry?): '
+                        f'{proc.stderr.strip()[-300:]}')
+    return node, cache
+
+
+def test_node_opcua_reads_the_same_values(line):
+    node, cache = _node_opcua(line['tmp'])
+    from cryptography import x509
+    from cryptography.hazmat.primitives.serialization import Encoding
+    pem = line['tmp'] / 'client' / 'client_cert.pem'
+    pem.write_bytes(x509.load_der_x509_certificate(line['cert'].read_bytes())
+                    .public_bytes(Encoding.PEM))
+    script = Path(__file__).with_name('node_opcua_read.js')
+    watch = line['watch']
+    proc = subprocess.run([node, str(script), line['url'], str(pem), str(line['key']),
+                           'urn:strip-stabilizer:test-client', 'hmi', PASSWORDS['hmi'][1],
+                           model.NAMESPACE_URI],
+                          cwd=cache, capture_output=True, text=True, timeout=120,
+                          env=dict(os.environ, NODE_PATH=str(cache / 'node_modules')))
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    results = [ln for ln in proc.stdout.splitlines() if ln.startswith('RESULT ')]
+    assert results, proc.stdout[-2000:]
+    got = json.loads(results[-1][len('RESULT '):])
+    watch.spin(0.3)
+    ros = watch.line
+    assert got['State'] == ros['line']['state']
+    assert got['KPpf'] == pytest.approx(float(ros['line']['k_ppf_n_per_m']), rel=1e-3)
+    assert got['Width'] == pytest.approx(float(ros['line']['width_m']), rel=1e-6)
+    assert got['Margin'] == pytest.approx(float(ros['line']['margin']), rel=1e-6)
+    assert got['TensionUnitId'] == model.unit_id('NEW')
