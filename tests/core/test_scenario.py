@@ -98,9 +98,14 @@ def test_config_merges_over_the_default_and_generates_one_params_file(tmp_path):
     specs = node_specs(cfg, 'realtime', '/x/s.yaml')
     names = [s.name for s in specs]
     assert names == ['strip_sim', 'strip_ppf_controller_1', 'strip_ppf_controller_3',
-                     'gain_scheduler', 'strip_status', 'strip_scenario']
+                     'gain_scheduler', 'strip_status', 'strip_opcua', 'strip_scenario']
     doc = yaml.safe_load(params_file_text(specs))
     assert doc['/strip_status']['ros__parameters']['channels'] == [1, 3]
+    opcua = doc['/strip_opcua']['ros__parameters']
+    assert opcua['controller_nodes'] == ['/strip_ppf_controller_1', '/strip_ppf_controller_3']
+    assert opcua['tension_source'] == 'scenario' and opcua['port'] == 4840
+    assert opcua['tension_min_n'] == 3922.66   # SetStripData: the scheduler's range
+    assert doc['/strip_scenario']['ros__parameters']['publish_tension'] is True
     plant = doc['/strip_sim']['ros__parameters']
     assert plant['mode'] == 'realtime' and plant['use_sim_time'] is False
     assert plant['eccentricity'] == {'enabled': True, 'amplitude_n': 2.0, 'frequency_hz': 5.0}
@@ -110,6 +115,23 @@ def test_config_merges_over_the_default_and_generates_one_params_file(tmp_path):
         '/strip_ppf_controller_1', '/strip_ppf_controller_3']
     assert '&' not in params_file_text(specs)  # no YAML anchors for the ROS parser
     assert nest({'a.b': 1, 'a.c': 2, 'd': 3}) == {'a': {'b': 1, 'c': 2}, 'd': 3}
+
+
+def test_tension_source_opcua_leaves_the_tension_to_the_opcua_server(tmp_path):
+    user = tmp_path / 'line.yaml'
+    user.write_text('line: {tension_source: opcua}\n')
+    doc = yaml.safe_load(params_file_text(node_specs(load_config(user), 'lockstep', '/s.yaml')))
+    assert doc['/strip_opcua']['ros__parameters']['tension_source'] == 'opcua'
+    assert doc['/strip_scenario']['ros__parameters']['publish_tension'] is False
+    assert doc['/strip_sim']['ros__parameters']['tension_reading']['publish'] is False
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('line: {tension_source: plc}\n')
+    with pytest.raises(ConfigError, match='tension_source'):
+        load_config(bad)
+    off = tmp_path / 'off.yaml'
+    off.write_text('line: {opcua: false, status: false}\n')
+    names = [s.name for s in node_specs(load_config(off), 'lockstep', '/s.yaml')]
+    assert 'strip_opcua' not in names and 'strip_status' not in names
 
 
 @pytest.mark.parametrize('text, match', [

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from strip_model.control import LineSpeedInput
 from strip_model.params import StripParameters
 
 NAMESPACE_URI = 'http://strip-stabilizer.invalid/UA/StripStabilizer/'
@@ -121,7 +122,7 @@ VARIABLES: list[Var] = [
     Var(('Line', 'Width'), 'Double', ('line', 'width_m'), 'MTR', (0.0, 10.0), 'strip width'),
     Var(('Line', 'Thickness'), 'Double', ('line', 'thickness_m'), 'MTR', (0.0, 0.05),
         'strip thickness'),
-    Var(('Line', 'LineSpeed'), 'Double', ('line', 'line_speed_m_s'), 'MTS', (0.0, 10.0),
+    Var(('Line', 'LineSpeed'), 'Double', ('line', 'line_speed_m_s'), 'MTS', (0.0, 5.0),
         'line speed'),
     Var(('Line', 'Bow'), 'Double', ('line', 'bow_m'), 'MTR', (-0.01, 0.01),
         'crossbow: largest deviation of the positions from the chord of the edges'),
@@ -210,7 +211,7 @@ def convert(datatype: str, text: str):
 
 
 # --- SetStripData --------------------------------------------------------------------
-LINE_SPEED_RANGE_M_S = (0.0, 10.0)
+LINE_SPEED_RANGE_M_S = (0.0, 5.0)  # control.LineSpeedInput's default range
 
 
 def validate_strip_data(width_m, thickness_m, tension_n, line_speed_m_s,
@@ -222,7 +223,8 @@ def validate_strip_data(width_m, thickness_m, tension_n, line_speed_m_s,
     /strip/coil (GainSchedule.coil_params: width in (0, 10] m, thickness in (0, 0.05] m,
     then StripParameters.validate: every actuator on the strip, a thin plate), the
     tension as its /strip/tension (finite, within [tension_min_n, tension_max_n]), the
-    line speed finite in [0, 10] m/s.
+    line speed as the plant's and controllers' /strip/line_speed (control.LineSpeedInput:
+    finite, in [0, 5] m/s).
     """
     values = {}
     for name, value in (('width_m', width_m), ('thickness_m', thickness_m),
@@ -242,6 +244,5 @@ def validate_strip_data(width_m, thickness_m, tension_n, line_speed_m_s,
         raise ValueError(f'tension {t!r} N rejected: outside the configured range '
                          f'[{lo:.1f}, {hi:.1f}] N')
     v = values['line_speed_m_s']
-    if not (math.isfinite(v) and LINE_SPEED_RANGE_M_S[0] <= v <= LINE_SPEED_RANGE_M_S[1]):
-        raise ValueError(f'line speed must be finite and in [0, 10] m/s, got {v!r}')
+    LineSpeedInput(min_m_s=LINE_SPEED_RANGE_M_S[0], max_m_s=LINE_SPEED_RANGE_M_S[1]).update(v)
     return w, h, t, v
