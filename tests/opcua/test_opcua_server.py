@@ -7,7 +7,7 @@ import time
 
 import pytest
 from asyncua import ua
-from opcua_helpers import PASSWORDS, client_certificate, free_port, secure_client
+from opcua_helpers import PASSWORDS, client_certificate, free_port, secure_client, write_users
 
 from strip_opcua import model
 from strip_opcua.server import CommandError, ServerConfig, Snapshot, StripOpcServer
@@ -111,6 +111,12 @@ def test_shipped_nodeset_is_the_address_space(tmp_path):
     assert ids(str(shipped)) == ids(tmp_path / 'fresh.xml'), \
         'regenerate: strip_opcua --export-nodeset src/strip_opcua/strip_opcua/nodeset/' \
         'StripStabilizer.NodeSet2.xml'
+
+
+@pytest.fixture
+def opcua_dirs(tmp_path):
+    return {'pki': tmp_path / 'pki', 'users': write_users(tmp_path / 'users.yaml'),
+            'client': tmp_path / 'client'}
 
 
 @pytest.fixture

@@ -23,7 +23,7 @@ from rclpy.node import Node
 from std_msgs.msg import Float64, Float64MultiArray
 from std_srvs.srv import Trigger
 from strip_model.diagnostics import (CHECK_FUNCTION, HEALTH_NAMES, Aggregator, AlarmTable,
-                                     health)
+                                     combine, health)
 from strip_model.line_status import LineStatus, LineStatusSettings
 
 from strip_ros_common import qos, status_keys as K, topics
@@ -32,6 +32,8 @@ from strip_ros_common.params import descriptor
 from strip_ros_common.trend import decode_trend
 
 OK, WARN, ERROR, STALE = 0, 1, 2, 3
+CONTROL_PATH_GROUPS = ('/strip_line/controllers/', '/strip_line/plant/',
+                       '/strip_line/scheduler/')
 
 # name: (default, description, (low, high) or None, read_only)
 PARAMETERS = {
@@ -291,9 +293,14 @@ class StatusNode(Node):
         inp = snap.inputs
         top = self.aggregator.toplevel_level() if self.aggregator.items else STALE
         listed = self.alarms.listed()
+        # the line's state is the control path's: a stale HMI bridge or recorder is an
+        # alarm, not a line fault
+        loop = [i.effective_level for i in self.aggregator.items.values()
+                if i.path.startswith(CONTROL_PATH_GROUPS)]
         if math.isnan(snap.line_time_s):
             state = 'starting'
-        elif top == ERROR or any(ch.level == ERROR for ch in snap.channels):
+        elif (loop and combine(loop) == ERROR) or any(ch.level == ERROR
+                                                      for ch in snap.channels):
             state = 'fault'
         else:
             state = 'running'
