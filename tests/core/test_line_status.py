@@ -46,6 +46,9 @@ def test_window_slides_and_ignores_rejected_samples():
     assert fig.samples == 5 and fig.gap_mean_m == pytest.approx(0.020)
     w.extend(0.0, T, np.full(3, 0.012), np.zeros(3))   # time went back: fresh window
     assert w.figures(180.0).samples == 3
+    w.extend(1.0, T, np.full(10, np.nan), np.zeros(10))  # a failed sensor: all rejected
+    fig = w.figures(180.0)
+    assert fig.samples == 0 and math.isnan(fig.vibration_rms_m) and fig.force_use_pct == 0.0
 
 
 def test_bow_is_the_deviation_from_the_straight_line():

@@ -118,10 +118,12 @@ class ChannelWindow:
             return ChannelFigures()
         g = self._gap[~np.isnan(self._gap)]
         f = self._force[~np.isnan(self._force)]
-        mean = float(np.mean(g))
-        dev = g - mean
         use = (100.0 * float(np.max(np.abs(f))) / force_limit_n
                if force_limit_n > 0 and f.size else math.nan)
+        if g.size == 0:  # every gap in the window rejected (a failed sensor)
+            return ChannelFigures(force_use_pct=use)
+        mean = float(np.mean(g))
+        dev = g - mean
         return ChannelFigures(vibration_rms_m=float(np.sqrt(np.mean(dev * dev))),
                               vibration_peak_m=float(np.max(np.abs(dev))),
                               gap_mean_m=mean, force_use_pct=use, samples=int(g.size))
