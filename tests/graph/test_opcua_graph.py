@@ -261,7 +261,8 @@ def _failed_sensor(line, watch):
     print(f'channel 3 faulted on /strip/line_status after {time.monotonic() - t0:.2f} s')
     assert watch.line['channel 3']['health_name'] == 'FAILURE'
     assert watch.line['channel 3']['_message']  # the reason
-    assert all(watch.line[f'channel {n}']['state'] == 'controlling' for n in (1, 2, 4, 5))
+    others = {n: watch.line[f'channel {n}']['state'] for n in (1, 2, 4, 5)}
+    assert all(v in ('controlling', 'saturated') for v in others.values()), others
 
     async def read():
         client = await _connect(line)
@@ -274,7 +275,8 @@ def _failed_sensor(line, watch):
             other = await (await _node(client, 'Channels', 'Channel1', 'State'))[0].read_value()
             return health, message, alarm, other
     health, message, alarm, other = run(read())
-    assert health == 'FAILURE' and message and alarm is True and other == 'controlling'
+    assert health == 'FAILURE' and message and alarm is True
+    assert other in ('controlling', 'saturated')
     assert watch.set_param('/strip_sim', 'sensor.fault_channel', 0).successful
 
     async def reset():

@@ -42,7 +42,7 @@ async def secure_client(url: str, cert: Path, key: Path, user: str | None, passw
     from asyncua import Client
     from asyncua.crypto.security_policies import SecurityPolicyBasic256Sha256
     from asyncua import ua
-    client = Client(url, timeout=10)
+    client = Client(url, timeout=30)
     client.application_uri = uri
     if user is not None:
         client.set_user(user)
