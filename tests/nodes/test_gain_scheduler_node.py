@@ -196,7 +196,7 @@ def _growing_gaps(ln, seconds, rate, start_s=0.0):
         ln.gaps.publish(msg)
         for _ in range(4):  # deliver to both subscribers (best effort, keep last 2)
             ln.executor.spin_once(timeout_sec=0.0)
-        if ln.scheduler._guard.tripped:
+        if ln.scheduler.guarded.tripped:
             return t
     return None
 
@@ -207,7 +207,7 @@ def test_guard_trips_cuts_gain_latches_and_resets(line):
     assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(initial, rel=1e-9))
     assert ln.spin_until(lambda: ln.gaps.get_subscription_count() >= 2)
     tripped_at = _growing_gaps(ln, 2.5, rate=2.0)
-    assert ln.spin_until(lambda: ln.scheduler._guard.tripped, timeout=2.0)
+    assert ln.spin_until(lambda: ln.scheduler.guarded.tripped, timeout=2.0)
     assert tripped_at is None or tripped_at >= 0.8  # four windows of growth
     assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(0.25 * initial, rel=1e-6))
     assert ln.spin_until(lambda: ln.latest().get('guard_tripped') == 'True')
@@ -230,7 +230,7 @@ def test_guard_quiet_on_steady_vibration(line):
     assert ln.spin_until(lambda: ln.gaps.get_subscription_count() >= 2)
     assert _growing_gaps(ln, 1.5, rate=0.0) is None
     ln.spin_until(lambda: False, timeout=0.2)
-    assert not ln.scheduler._guard.tripped
+    assert not ln.scheduler.guarded.tripped
     assert ln.scheduler._guard_samples > 750  # most of the 1500 samples were seen
 
 

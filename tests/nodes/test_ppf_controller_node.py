@@ -134,7 +134,7 @@ def test_stale_sample_never_reaches_the_output(harness):
     h = harness(overrides=[Parameter('max_sample_age_s', value=0.02)])
     h.send([NOMINAL - 0.002] * 5)
     old = h.now() - rclpy.duration.Duration(seconds=1.0)
-    h.node._last_stamp_ns = None  # not a time jump: a late sample from the past
+    h.node.supervisor.last_stamp_ns = None  # not a time jump: a late sample from the past
     cmd = h.send([NOMINAL - 0.002] * 5, stamp=old)
     assert cmd.effort.tolist() == [0.0] * 5
     assert all(ch.counts['stale_samples'] == 1 for ch in h.node.channels)

@@ -2,15 +2,15 @@
 
 On each tension (and coil) change it computes g(T) and K_crit(T) (eqs. 48-50) with the
 core and sets ``k_ppf = margin (K_crit - k_neg)`` on every controller node through their
-parameter services; the rules are strip_model.schedule.GainSchedule.  The guard
-(strip_model.schedule.InstabilityGuard) watches /strip/gaps and cuts the gain when it
-sees a loop going unstable.  Interface: docs/scheduler.md.
+parameter services.  The node is plumbing: parameters from strip_model.scheduler_schema,
+the scheduling rules in strip_model.schedule.GainSchedule, the gain-push policy, the
+guard's cap and the health level in strip_model.schedule_supervision.  Interface:
+docs/scheduler.md.
 """
 
 from __future__ import annotations
 
 import json
-import math
 import time
 from concurrent.futures import ThreadPoolExecutor
 
@@ -23,72 +23,20 @@ from rclpy.parameter_client import AsyncParameterClient
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, Float64MultiArray
 from std_srvs.srv import Trigger
-from strip_model.actuator import electromagnet_negative_stiffness
 from strip_model.calibration import load_calibration
-from strip_model.guard import GuardSettings, InstabilityGuard
 from strip_model.params import StripParameters
-from strip_model.schedule import GainSchedule, ScheduleSettings, StabilityLimits
+from strip_model.schedule import GainSchedule, StabilityLimits
+from strip_model.schedule_supervision import (GainPush, GuardedSchedule, LinkState,
+                                              guard_settings, schedule_health,
+                                              schedule_settings, settings_problem)
 from strip_model.scheduler_schema import SCHEDULER_SCHEMA
 
+from strip_ros_common import qos, topics
 from strip_ros_common.main import run_node
 from strip_ros_common.params import declare_schema
-from strip_ros_common import qos, topics
+from strip_ros_common.status_keys import Scheduler as Keys
 
-OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
-REQUEST_TIMEOUT_S = 3.0  # wall time before an unanswered parameter request is re-sent
-
-def schedule_settings(values: dict) -> ScheduleSettings:
-    """ScheduleSettings from the node's parameters (raises ValueError)."""
-    if values['actuator_model'] == 'electromagnet':
-        k_neg = electromagnet_negative_stiffness(
-            bias_current_a=values['magnet_bias_current_a'],
-            nominal_gap_m=values['magnet_nominal_gap_m'],
-            static_force_n=values['magnet_static_force_n'])
-    else:
-        k_neg = values['magnet_negative_stiffness_n_per_m']
-    return ScheduleSettings(margin=values['margin'], tension_min_n=values['tension_min_n'],
-                            tension_max_n=values['tension_max_n'],
-                            rise_rate_n_per_m_s=values['rise_rate_n_per_m_s'],
-                            rise_deadband_n=values['rise_deadband_n'],
-                            rise_hold_s=values['rise_hold_s'],
-                            magnet_negative_stiffness_n_per_m=k_neg)
-
-
-def guard_settings(values: dict) -> GuardSettings:
-    return GuardSettings(window_s=values['guard_window_s'],
-                         smoothing_s=values['guard_smoothing_s'],
-                         growth_windows=int(values['guard_growth_windows']),
-                         min_window_growth=values['guard_min_window_growth'],
-                         growth_factor=values['guard_growth_factor'],
-                         floor_m=values['guard_floor_m'],
-                         excursion_limit_m=values['guard_excursion_limit_m'],
-                         trip_gain_fraction=values['guard_trip_gain_fraction'])
-
-
-def settings_problem(values: dict) -> str:
-    """'' when the schedule and guard settings can be built from ``values`` and the
-    calibration file (if any) reads and validates, else why (k_neg of the electromagnet
-    model can leave its range)."""
-    try:
-        schedule_settings(values)
-        guard_settings(values)
-        if values.get('model_calibration_file'):
-            load_calibration(values['model_calibration_file'])
-    except ValueError as exc:  # CalibrationError is a ValueError
-        return str(exc)
-    return ''
-
-
-class ControllerLink:
-    """Parameter client of one controller node and what it acknowledged."""
-
-    def __init__(self, node: Node, name: str):
-        self.name = name
-        self.client = AsyncParameterClient(node, name)
-        self.acked: float | None = None
-        self.pending = None  # (future, value)
-        self.last_sent = -math.inf
-        self.last_error = ''
+LEVELS = (DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR)
 
 
 class GainSchedulerNode(Node):
@@ -97,36 +45,36 @@ class GainSchedulerNode(Node):
     def __init__(self, node_name: str = 'gain_scheduler', **kwargs):
         super().__init__(node_name, **kwargs)
         self.params = declare_schema(self, SCHEDULER_SCHEMA, check=settings_problem)
-        self._values = self.params.values
-        names = [n if n.startswith('/') else '/' + n for n in self._values['controller_nodes']]
-        settings = schedule_settings(self._values)
-        self._guard = InstabilityGuard(guard_settings(self._values))
-        params = StripParameters(width_m=self._values['width_m'],
-                                 thickness_m=self._values['thickness_m'])
-        path = self._values['model_calibration_file']
+        v = self._values = self.params.values
+        names = [n if n.startswith('/') else '/' + n for n in v['controller_nodes']]
+        settings = schedule_settings(v)
+        params = StripParameters(width_m=v['width_m'], thickness_m=v['thickness_m'])
+        path = v['model_calibration_file']
         self._calibration = load_calibration(path) if path else None
-        self._limits = StabilityLimits(self._values['tension_resolution_n'],
-                                       calibration=self._calibration)
+        self._limits = StabilityLimits(v['tension_resolution_n'], calibration=self._calibration)
         self.schedule = GainSchedule(settings, params, self._limits)
+        self.guarded = GuardedSchedule(self.schedule, guard_settings(v))
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix='k_crit')
         # background fill of the cache in its own thread: never queues ahead of a request
         self._filler = ThreadPoolExecutor(max_workers=1, thread_name_prefix='k_crit_fill')
         self._jobs = []  # (future, kind, params, tension)
-        self._links = [ControllerLink(self, n) for n in names]
+        self._push = GainPush(v['update_period_s'], v['resync_period_s'])
+        self._links = [LinkState(n) for n in names]
+        self._param_clients = {n: AsyncParameterClient(self, n) for n in names}
+        self._requests = {}  # controller name -> future of the request in flight
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._last_ramp_ns: int | None = None
-        self._last_publish = -math.inf
+        self._last_publish = -float('inf')
         self._published = None
         self._problems: dict[str, str] = {}
         self._rejected_tensions = 0
-        self._ticks = 0
         self._guard_samples = 0
-        if self._values['precompute_step_n'] > 0:
-            step = self._values['precompute_step_n']
-            t = settings.tension_min_n + step
-            while t <= settings.tension_max_n:
-                self._filler.submit(self._limits.limit, params, t)
-                t += step
+        self._ticks = 0
+        step = v['precompute_step_n']
+        t = settings.tension_min_n + step
+        while step > 0 and t <= settings.tension_max_n:
+            self._filler.submit(self._limits.limit, params, t)
+            t += step
 
         self.params.on_change(self._after_set_parameters)
         self._schedule_pub = self.create_publisher(DiagnosticStatus, topics.SCHEDULE,
@@ -136,10 +84,10 @@ class GainSchedulerNode(Node):
         self.create_subscription(Float64, topics.TENSION, self._on_tension, qos.latched(10))
         self.create_subscription(Float64MultiArray, topics.COIL, self._on_coil, qos.latched())
         self._gap_sub = None
-        self._set_guard_subscription(self._values['guard_enabled'])
+        self._set_guard_subscription(v['guard_enabled'])
         self.create_service(Trigger, '~/reset_guard', self._on_reset_guard)
         self._timer = self.create_timer(0.02, self._tick, clock=self._steady)
-        self.create_timer(self._values['diagnostics_period_s'], self._publish_diagnostics,
+        self.create_timer(v['diagnostics_period_s'], self._publish_diagnostics,
                           clock=self._steady)
         d = self.schedule.decision()
         self.get_logger().info(
@@ -165,8 +113,7 @@ class GainSchedulerNode(Node):
             self._calibration = load_calibration(path) if path else None
             self.schedule.set_calibration(self._calibration)  # limit at the tension in use
         self.schedule.set_settings(schedule_settings(self._values))
-        trip = self._guard.trip
-        self._guard = InstabilityGuard(guard_settings(self._values), trip=trip)
+        self.guarded.set_guard_settings(guard_settings(self._values))
         self._set_guard_subscription(self._values['guard_enabled'])
         self.schedule.event = 'parameters: ' + ', '.join(f'{k}={v}' for k, v in changed.items())
         self.get_logger().info(self.schedule.event)
@@ -181,13 +128,11 @@ class GainSchedulerNode(Node):
             self._gap_sub = None
 
     # --- inputs ------------------------------------------------------------------------
-    def _now_s(self) -> float:
-        return self.get_clock().now().nanoseconds * 1e-9
-
     def _on_tension(self, msg: Float64) -> None:
-        kind, tension = self.schedule.observe(msg.data, self._now_s())
+        before = self.schedule.k_applied
+        kind, tension = self.schedule.observe(msg.data,
+                                              self.get_clock().now().nanoseconds * 1e-9)
         if kind == 'reject':
-            before = self.schedule.k_applied
             reason = self.schedule.reject(msg.data)
             self._rejected_tensions += 1
             self._problems['tension'] = reason
@@ -196,13 +141,15 @@ class GainSchedulerNode(Node):
             return
         self._problems.pop('tension', None)
         if kind == 'fall':
-            before = self.schedule.k_applied
             self.schedule.fall_at_once(tension)
             self._send_if_changed(falling=self.schedule.k_applied < before)
         if kind in ('fall', 'rise'):
-            params = self.schedule.params
-            self._jobs.append((self._worker.submit(self._limits.limit, params, tension),
-                               kind, params, tension))
+            self._compute(kind, self.schedule.params, tension)
+
+    def _compute(self, kind: str, params, tension: float) -> None:
+        """K_crit for (coil, tension) in the worker thread; applied by _tick."""
+        self._jobs.append((self._worker.submit(self._limits.limit, params, tension),
+                           kind, params, tension))
 
     def _on_coil(self, msg: Float64MultiArray) -> None:
         data = list(msg.data)
@@ -221,9 +168,7 @@ class GainSchedulerNode(Node):
             return
         self.get_logger().info(f'new coil {params.width_m:g} m x {params.thickness_m * 1e3:g} '
                                'mm: rebuilding the strip model')
-        tension = self.schedule.limit.tension_n
-        self._jobs.append((self._worker.submit(self._limits.limit, params, tension),
-                           'coil', params, tension))
+        self._compute('coil', params, self.schedule.limit.tension_n)
 
     def _on_gaps(self, msg: JointState) -> None:
         if len(msg.position) != len(msg.name):
@@ -234,14 +179,10 @@ class GainSchedulerNode(Node):
             i = index.get(name)
             if i is not None:
                 w[c] = self._values['nominal_gap_m'] - msg.position[i]
-        t = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
         self._guard_samples += 1
-        trip = self._guard.update(w, t)
-        if trip is not None:
-            gain = self.schedule.k_applied
-            cap = self._guard.settings.trip_gain_fraction * gain
-            self.schedule.set_cap(cap)
-            self.schedule.event = f'GUARD TRIP: {trip.reason}'
+        tripped = self.guarded.observe(w, msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9)
+        if tripped is not None:
+            trip, gain, cap = tripped
             self.get_logger().error(f'instability guard tripped: {trip.reason}; K_PPF cut '
                                     f'from {gain:.1f} to {cap:.1f} N/m (latched; call '
                                     f'{self.get_fully_qualified_name()}/reset_guard)')
@@ -249,17 +190,15 @@ class GainSchedulerNode(Node):
             self._publish_diagnostics()
 
     def _on_reset_guard(self, request, response):
-        if not self._guard.tripped:
-            response.success, response.message = True, 'guard was not tripped'
+        reason = self.guarded.reset()
+        response.success = True
+        if reason is None:
+            response.message = 'guard was not tripped'
             return response
-        reason = self._guard.trip.reason
-        self._guard.reset()
-        self.schedule.set_cap(None)
-        self.schedule.event = 'guard reset by operator: gain rises at the limited rate'
         self.get_logger().warn(f'instability guard reset (was: {reason}); K_PPF rises at '
                                f'{self.schedule.settings.rise_rate_n_per_m_s:g} N/m/s')
         self._publish_schedule(force=True)
-        response.success, response.message = True, f'guard reset (was: {reason})'
+        response.message = f'guard reset (was: {reason})'
         return response
 
     # --- periodic work -----------------------------------------------------------------
@@ -291,87 +230,58 @@ class GainSchedulerNode(Node):
         self._send_if_changed(falling=self.schedule.k_applied < before)
 
     def _send_if_changed(self, falling: bool) -> None:
-        """Send K applied to the controllers: at once when falling, else paced."""
+        """Send K applied to the controllers as GainPush decides."""
         k = self.schedule.k_applied
         now = time.monotonic()
-        period = self._values['update_period_s']
         for link in self._links:
-            if link.pending is not None and link.pending[0].done():
-                self._collect(link, *link.pending)
-            elif link.pending is not None and now - link.last_sent > REQUEST_TIMEOUT_S:
-                # a reply can be lost while discovery is incomplete: ask again
-                link.pending[0].cancel()
-                link.pending = None
-                link.last_error = f'{link.name}: no reply to set k_ppf within ' \
-                    f'{REQUEST_TIMEOUT_S:g} s; retrying'
-            if not link.client.services_are_ready():
-                link.last_error = f'{link.name}: parameter service not available'
+            future = self._requests.get(link.name)
+            if future is not None and future.done():
+                self._collect(link, self._requests.pop(link.name))
+            elif future is not None and self._push.overdue(link, now):
+                self._requests.pop(link.name).cancel()  # a reply lost in discovery
+            if not self._push.available(link, self._param_clients[link.name].services_are_ready()):
                 continue
-            if link.last_error.endswith('not available'):
-                link.last_error = ''
-            in_flight = link.pending[1] if link.pending is not None else None
-            known = in_flight if in_flight is not None else link.acked
-            lower = known is not None and k < known - 1e-6
-            differs = known is None or abs(known - k) > 1e-6
-            if lower and falling:
-                due = True  # a cut never waits, not even for a reply in flight
-            elif link.pending is not None:
-                due = False
-            else:
-                due = (differs and now - link.last_sent >= period) or \
-                    now - link.last_sent >= self._values['resync_period_s']
-            if due:
-                future = link.client.set_parameters([Parameter('k_ppf', value=float(k))])
-                link.pending = (future, float(k))
-                link.last_sent = now
+            if self._push.due(link, k, now, falling):
+                self._requests[link.name] = self._param_clients[link.name].set_parameters(
+                    [Parameter('k_ppf', value=float(k))])
+                self._push.sent(link, k, now)
         self._publish_schedule(falling)
 
-    def _collect(self, link: ControllerLink, future, value: float) -> None:
-        link.pending = None
+    def _collect(self, link: LinkState, future) -> None:
+        value = link.pending
         try:
             results = future.result().results
         except Exception as exc:
-            link.last_error = f'{link.name}: set k_ppf failed: {exc}'
+            self._push.failed(link, exc)
             return
-        if results and results[0].successful:
-            link.acked = value
-            link.last_error = ''
-        else:
-            reason = results[0].reason if results else 'no result'
-            link.last_error = f'{link.name} rejected k_ppf={value:.1f}: {reason}'
-            self.get_logger().error(link.last_error, throttle_duration_sec=5.0)
+        ok = bool(results) and results[0].successful
+        error = self._push.replied(link, value, ok,
+                                   results[0].reason if results else 'no result')
+        if error:
+            self.get_logger().error(error, throttle_duration_sec=5.0)
 
     # --- outputs -----------------------------------------------------------------------
-    def _level_and_message(self, d):
-        if self._guard.tripped:
-            return ERROR, f'GUARD TRIPPED: {self._guard.trip.reason}'
-        if d.k_crit_true <= 0:
-            return ERROR, (f'no stable gain: k_neg {d.k_neg:.1f} N/m >= K_crit '
-                           f'{d.k_crit:.1f} N/m; K_PPF 0')
-        errors = [link.last_error for link in self._links if link.last_error]
-        if errors or self._problems:
-            return WARN, '; '.join(list(self._problems.values()) + errors)
-        return OK, (f'K_PPF {d.k_applied:.1f} N/m = {d.margin:g} x K_crit_true '
-                    f'{d.k_crit_true:.1f} N/m at {d.tension_used_n:.0f} N')
-
     def _status(self) -> DiagnosticStatus:
         d = self.schedule.decision()
-        level, message = self._level_and_message(d)
-        values = dict(tension_n=d.tension_n, tension_used_n=d.tension_used_n,
-                      k_crit=d.k_crit, k_crit_true=d.k_crit_true, k_neg=d.k_neg,
-                      margin=d.margin, k_target=d.k_target, k_applied=d.k_applied,
-                      cap='none' if d.cap is None else d.cap, compute_s=d.compute_s,
-                      width_m=d.width_m, thickness_m=d.thickness_m,
-                      guard_tripped=self._guard.tripped,
-                      guard_reason=self._guard.trip.reason if self._guard.tripped else '',
-                      event=d.event, rejected_tensions=self._rejected_tensions,
-                      model_calibration=self._values['model_calibration_file'] or 'none',
-                      guard_samples=self._guard_samples,
-                      controllers_acked=json.dumps({link.name: link.acked
-                                                    for link in self._links}),
-                      g_m_per_n=json.dumps(np.asarray(d.g).round(12).tolist()))
-        return DiagnosticStatus(level=level, name=self.get_name(), hardware_id='gain_schedule',
-                                message=message,
+        guard = self.guarded.guard
+        level, message = schedule_health(
+            d, guard.trip, list(self._problems.values()) + [link.last_error
+                                                            for link in self._links])
+        values = {Keys.TENSION_N: d.tension_n, Keys.TENSION_USED_N: d.tension_used_n,
+                  Keys.K_CRIT: d.k_crit, Keys.K_CRIT_TRUE: d.k_crit_true, Keys.K_NEG: d.k_neg,
+                  Keys.MARGIN: d.margin, Keys.K_TARGET: d.k_target,
+                  Keys.K_APPLIED: d.k_applied, Keys.CAP: 'none' if d.cap is None else d.cap,
+                  Keys.COMPUTE_S: d.compute_s, Keys.WIDTH_M: d.width_m,
+                  Keys.THICKNESS_M: d.thickness_m, Keys.GUARD_TRIPPED: guard.tripped,
+                  Keys.GUARD_REASON: guard.trip.reason if guard.tripped else '',
+                  Keys.EVENT: d.event, Keys.REJECTED_TENSIONS: self._rejected_tensions,
+                  Keys.MODEL_CALIBRATION: self._values['model_calibration_file'] or 'none',
+                  Keys.GUARD_SAMPLES: self._guard_samples,
+                  Keys.CONTROLLERS_ACKED: json.dumps({link.name: link.acked
+                                                      for link in self._links}),
+                  Keys.G_M_PER_N: json.dumps(np.asarray(d.g).round(12).tolist())}
+        return DiagnosticStatus(level=LEVELS[level], name=self.get_name(),
+                                hardware_id=Keys.HARDWARE_ID, message=message,
                                 values=[KeyValue(key=k, value=str(v))
                                         for k, v in values.items()])
 
@@ -380,8 +290,7 @@ class GainSchedulerNode(Node):
         d = (self.schedule.k_applied, self.schedule.event)
         now = time.monotonic()
         since = now - self._last_publish
-        changed = d != self._published
-        if force or (changed and since >= self._values['update_period_s']) or \
+        if force or (d != self._published and since >= self._values['update_period_s']) or \
                 since >= self._values['diagnostics_period_s']:
             self._schedule_pub.publish(self._status())
             self._published = d

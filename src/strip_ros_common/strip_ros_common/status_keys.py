@@ -169,6 +169,7 @@ class Scheduler:
     GUARD_REASON = 'guard_reason'
     EVENT = 'event'
     REJECTED_TENSIONS = 'rejected_tensions'
+    MODEL_CALIBRATION = 'model_calibration'  # calibration file in use, or 'none'
     GUARD_SAMPLES = 'guard_samples'
     CONTROLLERS_ACKED = 'controllers_acked'
     G_M_PER_N = 'g_m_per_n'

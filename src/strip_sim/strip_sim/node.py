@@ -1,7 +1,9 @@
 """strip_sim: plant simulator node (docs/plant.md).
 
-A thin wrapper around :class:`strip_model.simulation.StripSimulation`: parameters,
-topics, the two clocks.  The node runs its own loop instead of a timer:
+Plumbing around the ROS-free core: parameters from strip_model.plant_schema, the physics
+in :class:`strip_model.simulation.StripSimulation`, the loop bookkeeping (answers, dead
+channels, latencies) and the health levels in strip_model.plant_supervision.  The node
+runs its own loop instead of a timer:
 
 * ``mode: realtime``: a sample every ``sample_period_s`` of wall time (absolute
   deadlines, spin_once in between); /clock follows the simulated time, which runs at
@@ -27,18 +29,20 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
-from strip_model.params import StripParameters, n_to_kgf
-from strip_model.plant_schema import DEFAULT_ENTRY_X, PLANT_SCHEMA
-from strip_model.simulation import PlantConfig, RuntimeSettings, StripSimulation
+from strip_model.params import n_to_kgf
+from strip_model.plant_schema import PLANT_SCHEMA
+from strip_model.plant_supervision import (LoopCoordinator, late_loops_problem,
+                                           parse_command, plant_config, plant_health)
+from strip_model.simulation import StripSimulation
 
+from strip_ros_common import qos, topics
 from strip_ros_common.main import run_node
 from strip_ros_common.params import declare_schema
-from strip_ros_common import qos, topics
+from strip_ros_common.status_keys import Plant as Keys
 
-OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
+LEVELS = (DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR)
 N_CH = topics.N_CHANNELS
-RUNTIME = [p for p in PLANT_SCHEMA if not p.read_only]
-"""The parameters that may change while running: RuntimeSettings fields."""
+
 
 def _stamp(ns: int) -> Time:
     return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
@@ -54,27 +58,9 @@ class StripSimNode(Node):
     def __init__(self, **kwargs):
         super().__init__('strip_sim', **kwargs)
         self.params = declare_schema(self, PLANT_SCHEMA)
-        p = self.params.values
+        p = self.p = self.params.values
         self.mode = p['mode']
-        channels = list(p['lockstep.channels'])
-        band = list(p['air_knife.band_y_m'])
-        strip = StripParameters(thickness_m=p['strip.thickness_m'], width_m=p['strip.width_m'])
-        entry_x = list(p['eccentricity.entry_x_m'])
-        if entry_x == DEFAULT_ENTRY_X:  # default: the full width of this strip
-            entry_x = [x * strip.width_m / 1.2 for x in entry_x]
-        config = PlantConfig(
-            strip=strip, sample_period_s=p['sample_period_s'], substeps=p['substeps'],
-            tension_min_n=p['tension_min_n'], tension_max_n=p['tension_max_n'],
-            krylov_q=p['krylov_q'], expansion_tensions=p['expansion_tensions'],
-            nominal_gap_m=p['nominal_gap_m'], contact_gap_m=p['contact_gap_m'],
-            actuator_model=p['actuator_model'], force_limit_n=p['force_limit_n'],
-            bias_current_a=p['bias_current_a'], eccentricity_x_m=tuple(entry_x),
-            eccentricity_y_m=p['eccentricity.entry_y_m'], air_knife_band_m=tuple(band),
-            crossbow_shape=p['crossbow.shape'],
-            crossbow_reference_tension_n=p['crossbow.reference_tension_n'], seed=p['seed'],
-            mismatch_negative_stiffness_n_per_m=tuple(p['mismatch.negative_stiffness_n_per_m']),
-            mismatch_thickness_scale=p['mismatch.thickness_scale'])
-        settings = RuntimeSettings().validated(**{prm.field: p[prm.name] for prm in RUNTIME})
+        config, settings = plant_config(p)
         t0 = time.monotonic()
         self.sim = StripSimulation(config, p['initial_tension_n'], settings)
         self.sim.plant.precompute()
@@ -83,9 +69,8 @@ class StripSimNode(Node):
             f'{config.actuator_model} actuators (k_neg {self.sim.negative_stiffness_n_per_m:.1f}'
             f' N/m), reduced order {self.sim.reduced.order}, tension range '
             f'{n_to_kgf(config.tension_min_n):.0f}-{n_to_kgf(config.tension_max_n):.0f} kgf')
-        self.p = p
         self.dt_ns = int(round(config.sample_period_s * 1e9))
-        self.lock_channels = sorted(channels)
+        self.loop = LoopCoordinator(N_CH, p['lockstep.channels'])
         self.truth_every = p['publish.truth_every']
         self.clock_every = p['publish.clock_every']
 
@@ -106,65 +91,38 @@ class StripSimNode(Node):
         self.gap_names = topics.gap_names(N_CH)
         self.act_names = topics.actuator_names(N_CH)
         self._index = {n: i for i, n in enumerate(self.act_names)}
-        # per-sample bookkeeping
-        self.answered = np.zeros(N_CH, dtype=bool)
-        self.current_ns = 0
-        self.published_wall = 0.0
-        # publish time of recent samples, to time late answers too (stamp ns -> wall s)
-        self._sent_wall: dict[int, float] = {}
-        self._timed: set[int] = set()
-        self.dead = set()
-        self.seen = set()
-        self.latencies = []
-        self.samples_in_period = 0
-        self.closed_in_period = 0
+        self._gap_msg = None
         self.rejected_tensions = 0
         self.clamped_tension = False
         self.overruns = 0
         self.last_problem = ''
-        self.level = OK
         self._reported = None
         self._status_wall = time.monotonic()
         self._status_sim = 0.0
         self._realtime_factor = 0.0
         self._contact_reported = False
 
+    @property
+    def dead(self) -> set:
+        """Channels lockstep no longer waits for (no answer within the timeout)."""
+        return self.loop.dead
+
     # -- inputs -----------------------------------------------------------------
     def _on_command(self, msg: JointState) -> None:
         now_wall = time.perf_counter()
         stamp = _stamp_ns(msg.header.stamp)
-        chans, forces = [], []
-        for name, f in zip(msg.name, msg.effort):
-            i = self._index.get(name)
-            if i is None:
-                self.sim.rejected_commands += 1
-                continue
-            chans.append(i + 1)
-            forces.append(f)
-        if len(msg.effort) < len(msg.name):
-            self.sim.rejected_commands += len(msg.name) - len(msg.effort)
+        chans, forces, rejected = parse_command(msg.name, msg.effort, self._index)
+        self.sim.rejected_commands += rejected
         if not chans:
             return
-        if stamp > self.current_ns:
-            # from the future: not an answer to a sample of this plant (another graph?)
+        if self.loop.from_future(stamp):  # answers no sample of this plant (another graph?)
             self.sim.rejected_commands += len(chans)
             return
-        accepted = self.sim.set_command(chans, forces, self.sim.time_s)
-        if accepted < len(chans):
+        if self.sim.set_command(chans, forces, self.sim.time_s) < len(chans):
             self.last_problem = 'non-finite force command rejected'
-        for ch, f in zip(chans, forces):
-            if not math.isfinite(f):
-                continue
-            if ch in self.dead:
-                self.dead.discard(ch)
-                self.get_logger().info(f'channel {ch} answers again')
-            self.seen.add(ch)
-            if stamp == self.current_ns and not self.answered[ch - 1]:
-                self.answered[ch - 1] = True
-        if stamp in self._sent_wall and stamp not in self._timed:
-            # first answer to that sample, in time or late
-            self._timed.add(stamp)
-            self.latencies.append(now_wall - self._sent_wall[stamp])
+        finite = [c for c, f in zip(chans, forces) if math.isfinite(f)]
+        for ch in self.loop.answer(stamp, finite, now_wall):
+            self.get_logger().info(f'channel {ch} answers again')
 
     def _on_tension(self, msg: Float64) -> None:
         value = msg.data
@@ -203,108 +161,77 @@ class StripSimNode(Node):
         self.clock_pub.publish(Clock(clock=self._gap_msg.header.stamp))
         self.gap_pub.publish(self._gap_msg)
 
+    def _joint_state(self, stamp, names, **fields) -> JointState:
+        msg = JointState()
+        msg.header.stamp = stamp
+        msg.name = names
+        for key, value in fields.items():
+            setattr(msg, key, value.tolist())
+        return msg
+
     def _publish_sample(self, sample) -> None:
         ns = self.sim.step_index * self.dt_ns
         stamp = _stamp(ns)
         if self.sim.step_index % self.clock_every == 0:
             self.clock_pub.publish(Clock(clock=stamp))
-        msg = JointState()
-        msg.header.stamp = stamp
-        msg.name = self.gap_names
-        msg.position = sample.gaps_m.tolist()
-        self.current_ns = ns
-        self.answered[:] = False
-        self._gap_msg = msg
-        self.published_wall = time.perf_counter()
-        self._sent_wall[ns] = self.published_wall
-        if len(self._sent_wall) > 200:  # keep the last 0.2 s at 1 kHz
-            oldest = next(iter(self._sent_wall))
-            del self._sent_wall[oldest]
-            self._timed.discard(oldest)
-        self.gap_pub.publish(msg)
+        self._gap_msg = self._joint_state(stamp, self.gap_names, position=sample.gaps_m)
+        self.loop.sample_sent(ns, time.perf_counter())
+        self.gap_pub.publish(self._gap_msg)
         if self.sim.step_index % self.truth_every:
             return
-        truth = JointState()
-        truth.header.stamp = stamp
-        truth.name = self.gap_names
-        truth.position = sample.displacement_m.tolist()
-        truth.velocity = sample.velocity_m_s.tolist()
-        self.truth_pub.publish(truth)
-        force = JointState()
-        force.header.stamp = stamp
-        force.name = self.act_names
-        force.effort = sample.force_applied_n.tolist()
-        self.force_pub.publish(force)
+        self.truth_pub.publish(self._joint_state(stamp, self.gap_names,
+                                                 position=sample.displacement_m,
+                                                 velocity=sample.velocity_m_s))
+        self.force_pub.publish(self._joint_state(stamp, self.act_names,
+                                                 effort=sample.force_applied_n))
 
     def status(self) -> DiagnosticStatus:
         """The plant's status (also on /diagnostics): faults, tension, limits, stats."""
-        sim = self.sim
+        sim, s, stats = self.sim, self.sim.settings, self.loop.period()
         k_ideal, k_true = sim.k_crit()
-        rms = sim.monitor.rms()
-        mean = sim.monitor.mean()
-        timed_out = [i + 1 for i in np.flatnonzero(sim.timed_out_channels())]
-        lat = np.array(self.latencies) * 1e6 if self.latencies else np.zeros(1)
-        s = sim.settings
+        rms, mean = sim.monitor.rms(), sim.monitor.mean()
+        timed_out = [int(i) + 1 for i in np.flatnonzero(sim.timed_out_channels())]
+        contact = None if sim.contact is None else (
+            f'channel {sim.contact[1]} touched the {sim.contact[2]} magnet at '
+            f't={sim.contact[0]:.3f} s')
         values = {
-            'mode': self.mode,
-            'sim_time_s': f'{sim.time_s:.3f}',
-            'realtime_factor': f'{self._realtime_factor:.2f}',
-            'tension_n': f'{sim.tension_n:.1f}',
-            'tension_kgf': f'{n_to_kgf(sim.tension_n):.1f}',
-            'actuator_model': sim.config.actuator_model,
-            'negative_stiffness_n_per_m': f'{sim.negative_stiffness_n_per_m:.1f}',
-            'k_crit_ideal_n_per_m': f'{k_ideal:.1f}',
-            'k_crit_true_n_per_m': f'{k_true:.1f}',
-            'vibration_rms_m': f'{rms.max():.3e}',
-            'vibration_rms_per_channel_m': ' '.join(f'{v:.3e}' for v in rms),
-            'mean_displacement_per_channel_m': ' '.join(f'{v:.3e}' for v in mean),
-            'contact': ('none' if sim.contact is None else
-                        f'channel {sim.contact[1]} touched the {sim.contact[2]} magnet at '
-                        f't={sim.contact[0]:.3f} s'),
-            'timed_out_channels': ' '.join(map(str, timed_out)) or 'none',
-            'dead_channels': ' '.join(map(str, sorted(self.dead))) or 'none',
-            'rejected_commands': str(sim.rejected_commands),
-            'rejected_tensions': str(self.rejected_tensions),
-            'tension_clamped': str(self.clamped_tension).lower(),
-            'eccentricity': (f'on {s.eccentricity_amplitude_n:g} N {s.eccentricity_frequency_hz:g}'
-                             ' Hz' if s.eccentricity_enabled else 'off'),
-            'air_knife': f'on {s.air_knife_rms_n:g} N rms' if s.air_knife_enabled else 'off',
-            'crossbow': f'on {s.crossbow_depth_m * 1e3:g} mm' if s.crossbow_enabled else 'off',
-            'samples_in_period': str(self.samples_in_period),
-            'loops_closed_pct': (f'{100.0 * self.closed_in_period / self.samples_in_period:.2f}'
-                                 if self.samples_in_period else 'nan'),
-            'latency_p50_us': f'{np.percentile(lat, 50):.0f}',
-            'latency_p99_us': f'{np.percentile(lat, 99):.0f}',
-            'latency_max_us': f'{lat.max():.0f}',
-            'overruns': str(self.overruns),
+            Keys.MODE: self.mode, Keys.SIM_TIME_S: f'{sim.time_s:.3f}',
+            Keys.REALTIME_FACTOR: f'{self._realtime_factor:.2f}',
+            Keys.TENSION_N: f'{sim.tension_n:.1f}',
+            Keys.TENSION_KGF: f'{n_to_kgf(sim.tension_n):.1f}',
+            Keys.ACTUATOR_MODEL: sim.config.actuator_model,
+            Keys.NEGATIVE_STIFFNESS_N_PER_M: f'{sim.negative_stiffness_n_per_m:.1f}',
+            Keys.K_CRIT_IDEAL_N_PER_M: f'{k_ideal:.1f}',
+            Keys.K_CRIT_TRUE_N_PER_M: f'{k_true:.1f}',
+            Keys.VIBRATION_RMS_M: f'{rms.max():.3e}',
+            Keys.VIBRATION_RMS_PER_CHANNEL_M: ' '.join(f'{v:.3e}' for v in rms),
+            Keys.MEAN_DISPLACEMENT_PER_CHANNEL_M: ' '.join(f'{v:.3e}' for v in mean),
+            Keys.CONTACT: contact or 'none',
+            Keys.TIMED_OUT_CHANNELS: ' '.join(map(str, timed_out)) or 'none',
+            Keys.DEAD_CHANNELS: ' '.join(map(str, sorted(self.loop.dead))) or 'none',
+            Keys.REJECTED_COMMANDS: str(sim.rejected_commands),
+            Keys.REJECTED_TENSIONS: str(self.rejected_tensions),
+            Keys.TENSION_CLAMPED: str(self.clamped_tension).lower(),
+            Keys.ECCENTRICITY: (f'on {s.eccentricity_amplitude_n:g} N '
+                                f'{s.eccentricity_frequency_hz:g} Hz'
+                                if s.eccentricity_enabled else 'off'),
+            Keys.AIR_KNIFE: f'on {s.air_knife_rms_n:g} N rms' if s.air_knife_enabled else 'off',
+            Keys.CROSSBOW: (f'on {s.crossbow_depth_m * 1e3:g} mm' if s.crossbow_enabled
+                            else 'off'),
+            Keys.SAMPLES_IN_PERIOD: str(stats.samples),
+            Keys.LOOPS_CLOSED_PCT: f'{stats.closed_pct:.2f}' if stats.samples else 'nan',
+            Keys.LATENCY_P50_US: f'{stats.latency_p50_us:.0f}',
+            Keys.LATENCY_P99_US: f'{stats.latency_p99_us:.0f}',
+            Keys.LATENCY_MAX_US: f'{stats.latency_max_us:.0f}',
+            Keys.OVERRUNS: str(self.overruns),
         }
-        if sim.contact is not None:
-            level, message = ERROR, 'contact fault: ' + values['contact']
-        elif self.dead:
-            level, message = ERROR, f"no answer from channel(s) {values['dead_channels']}"
-        elif timed_out and sim.step_index > 0:
-            level, message = WARN, f"command timeout on channel(s) {values['timed_out_channels']}"
-        elif self.last_problem:
-            level, message = WARN, self.last_problem
-        elif late := self._late_loops(values):
-            level, message = WARN, late
-        else:
-            level, message = OK, 'running'
-        return DiagnosticStatus(level=level, name='strip_sim: plant', message=message,
-                                hardware_id='strip_sim',
+        late = late_loops_problem(self.mode, stats, bool(self.loop.seen),
+                                  self.p['realtime.min_loops_closed_pct'])
+        level, message = plant_health(contact, self.loop.dead, timed_out,
+                                      sim.step_index > 0, self.last_problem, late)
+        return DiagnosticStatus(level=LEVELS[level], name=Keys.NAME, message=message,
+                                hardware_id=Keys.HARDWARE_ID,
                                 values=[KeyValue(key=k, value=v) for k, v in values.items()])
-
-    def _late_loops(self, values: dict) -> str:
-        """Real time only: why this period's results depart from lockstep, or ''."""
-        if self.mode != 'realtime' or self.samples_in_period < 10 or not self.seen:
-            return ''
-        closed = 100.0 * self.closed_in_period / self.samples_in_period
-        if closed >= self.p['realtime.min_loops_closed_pct']:
-            return ''
-        return (f'real time: only {closed:.1f} % of loops closed within one sample (p99 '
-                f"latency {values['latency_p99_us']} us): late forces add delay, so results "
-                'depart from lockstep; SCHED_FIFO for the plant and controllers '
-                '(line.fifo_priority) helps, --lockstep does not depend on timing')
 
     def publish_status(self) -> None:
         now = time.monotonic()
@@ -313,97 +240,87 @@ class StripSimNode(Node):
             self._realtime_factor = (self.sim.time_s - self._status_sim) / span
         st = self.status()
         self.status_pub.publish(st)
-        arr = DiagnosticArray()
+        arr = DiagnosticArray(status=[st])
         arr.header.stamp = _stamp(self.sim.step_index * self.dt_ns)
-        arr.status = [st]
         self.diag_pub.publish(arr)
         key = (st.level, st.message)
         if key != self._reported:
-            if st.level == OK:
-                self.get_logger().info(f'status: {st.message}')
-            elif st.level == WARN:
-                self.get_logger().warning(f'status: {st.message}')
-            else:
-                self.get_logger().error(f'status: {st.message}')
+            log = {DiagnosticStatus.OK: self.get_logger().info,
+                   DiagnosticStatus.WARN: self.get_logger().warning}.get(st.level,
+                                                                         self.get_logger().error)
+            log(f'status: {st.message}')
             self._reported = key
         self._status_wall, self._status_sim = now, self.sim.time_s
-        self.latencies = []
-        self.samples_in_period = self.closed_in_period = 0
+        self.loop.new_period()
         self.last_problem = ''
 
     # -- the loop -------------------------------------------------------------------
-    def _after_step_bookkeeping(self) -> None:
-        live = [c for c in self.lock_channels if c not in self.dead]
-        self.samples_in_period += 1
-        if live and all(self.answered[c - 1] for c in live):
-            self.closed_in_period += 1
+    def _step(self) -> None:
+        """Count the sample for the period, step the plant and publish the next one."""
+        self.loop.stepped()
         if self.sim.contact is not None and not self._contact_reported:
             self._contact_reported = True
             self.get_logger().error(f'contact fault latched: channel {self.sim.contact[1]} '
                                     f'touched the {self.sim.contact[2]} magnet')
             self.publish_status()
+        self._publish_sample(self.sim.step())
 
     def run(self, executor, should_run=lambda: True) -> None:
         """Run the plant loop until rclpy shuts down or ``should_run()`` is False."""
         period = self.p['sample_period_s']
         status_period = self.p['status_period_s']
-        next_status = time.monotonic() + min(status_period, 0.2)
+        self._next_status = time.monotonic() + min(status_period, 0.2)
         self._publish_sample(self.sim.current_sample())
+
+        def running() -> bool:
+            return rclpy.ok(context=self.context) and should_run()
+
+        def status_due(now: float) -> None:
+            if now >= self._next_status:
+                self.publish_status()
+                self._next_status = now + status_period
+
         if self.mode == 'realtime':
             deadline = time.monotonic() + period
-            while rclpy.ok(context=self.context) and should_run():
+            while running():
                 now = time.monotonic()
                 if now < deadline:
                     executor.spin_once(timeout_sec=deadline - now)
                     continue
-                self._after_step_bookkeeping()
-                sample = self.sim.step()
-                self._publish_sample(sample)
+                self._step()
                 deadline += period
                 if now - deadline > 20 * period:  # fell far behind: resynchronize
                     self.overruns += 1
                     deadline = now + period
-                if now >= next_status:
-                    self.publish_status()
-                    next_status = now + status_period
+                status_due(now)
             return
-        first = True
-        while rclpy.ok(context=self.context) and should_run():
-            waited_from = time.monotonic()
-            last_send = waited_from
-            timeout = (self.p['lockstep.startup_timeout_s'] if first
-                       else self.p['lockstep.channel_timeout_s'])
+        timeout = self.p['lockstep.startup_timeout_s']  # the first sample waits longer
+        while running():
+            waited_from = last_send = time.monotonic()
             while True:
-                live = [c for c in self.lock_channels if c not in self.dead]
-                if all(self.answered[c - 1] for c in live):
-                    break
                 now = time.monotonic()
-                if now - waited_from > timeout:
-                    missing = [c for c in live if not self.answered[c - 1]]
-                    self.dead.update(missing)
+                action = self.loop.lockstep_action(now, waited_from, last_send, timeout,
+                                                   self.p['lockstep.resend_period_s'])
+                if action == 'step':
+                    break
+                if action == 'dead':
+                    missing = self.loop.declare_dead()
                     self.get_logger().error(
                         f'lockstep: no answer from channel(s) {missing} for {timeout:g} s; '
                         'no longer waiting for them (their force times out to zero)')
                     break
-                if now - last_send > self.p['lockstep.resend_period_s']:
+                if action == 'resend':
                     self._resend_sample()
                     last_send = now
-                if now >= next_status:
-                    self.publish_status()
-                    next_status = now + status_period
+                status_due(now)
                 executor.spin_once(timeout_sec=0.002)
-                if not (rclpy.ok(context=self.context) and should_run()):
+                if not running():
                     return
-            first = False
-            self._after_step_bookkeeping()
-            sample = self.sim.step()
-            self._publish_sample(sample)
-            if not live:  # nobody to wait for: still serve parameters, tension, services
+            timeout = self.p['lockstep.channel_timeout_s']
+            self._step()
+            if not self.loop.live():  # nobody to wait for: still serve parameters, services
                 executor.spin_once(timeout_sec=0)
-            now = time.monotonic()
-            if now >= next_status:
-                self.publish_status()
-                next_status = now + status_period
+            status_due(time.monotonic())
 
 
 def main(args=None) -> int:
