@@ -79,3 +79,40 @@ def test_bad_input_one_line_error(args, word):
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and word in lines[0] and 'Traceback' not in proc.stderr
+
+
+def test_kcrit_with_negative_stiffness_at_or_above_k_crit_says_no_stable_gain(capsys):
+    """At k >= K_crit the strip is statically unstable before any gain: the CLI says so
+    with a non-zero exit (it used to print another mode's limit, 1364.2 N/m at 2500)."""
+    ideal = run_json(capsys, 'kcrit')[0]['k_crit']
+    below = run_json(capsys, 'kcrit', '--negative-stiffness-n-per-m', str(ideal - 100.0))[0]
+    assert below['k_crit'] == pytest.approx(100.0, rel=1e-6)  # K_crit - k exactly
+    for k in (ideal, ideal + 0.3, 2 * ideal):
+        assert main(['kcrit', '--negative-stiffness-n-per-m', str(k), '--json']) == 1
+        captured = capsys.readouterr()
+        out = json.loads(captured.out)[0]
+        assert out['k_crit'] is None and out['k_crit_ideal'] == pytest.approx(ideal)
+        assert 'statically unstable' in out['no_stable_gain']
+        assert 'no stable gain' in captured.err
+    assert main(['kcrit', '--negative-stiffness-n-per-m', str(2 * ideal)]) == 1
+    assert 'no stable gain' in capsys.readouterr().out
+
+
+def test_tension_message_states_the_accepted_range():
+    proc = subprocess.run([sys.executable, '-m', 'strip_model.cli', 'kcrit', '--tension-kgf',
+                           '20395'], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and '0.1 to 20394 kgf' in proc.stderr
+    assert main(['kcrit', '--tension-kgf', '20394', '--json']) == 0  # the top is accepted
+
+
+def test_wide_strip_and_coarse_mesh_are_refused_or_warned(capsys):
+    proc = subprocess.run([sys.executable, '-m', 'strip_model.cli', 'kcrit', '--width-m',
+                           '100'], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and 'mesh' in proc.stderr and ':1' in proc.stderr
+    assert main(['kcrit', '--mesh-nx', '2', '--json']) == 0
+    err = capsys.readouterr().err
+    assert 'warning' in err and 'coarser than 12 x 18' in err
+    assert main(['kcrit', '--width-m', '2.4', '--mesh-nx', '40', '--json']) == 0
+    assert 'outside the coil widths of the line' in capsys.readouterr().err
+    assert main(['kcrit', '--json']) == 0
+    assert capsys.readouterr().err == ''  # the default model gets no warning

@@ -156,6 +156,8 @@ def test_plant_health_levels_worst_first():
     assert plant_health(None, set(), [3, 5], True, 'x', '') == \
         (WARN, 'command timeout on channel(s) 3 5')
     assert plant_health(None, set(), [3], False, '', '') == (OK, 'running')  # before a step
+    assert plant_health(None, set(), [3], True, '', '', 'no stable gain: x') == \
+        (WARN, 'no stable gain: x')
     assert plant_health(None, set(), [], True, 'rejected tension', '') == \
         (WARN, 'rejected tension')
 

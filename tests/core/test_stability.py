@@ -86,3 +86,26 @@ def test_negative_stiffness_lowers_kcrit_by_itself(model):
 def test_bad_tension_rejected(model, tension):
     with pytest.raises(ValueError, match='tension'):
         dc_gain(model, tension)
+
+
+def test_negative_stiffness_limit_and_no_stable_gain():
+    from strip_model.fem import build_fe_model
+    from strip_model.params import StripParameters
+    from strip_model.stability import NoStableGain, k_crit_with_negative_stiffness
+    model = build_fe_model(StripParameters())
+    t = 600 * 9.80665
+    ideal = k_crit(model, t)
+    # the Woodbury identity: the limit with the magnets is K_crit - k exactly, checked
+    # against the eigenvalues of the modified compliance
+    g = dc_gain(model, t, extra_stiffness_n_per_m=-500.0)
+    assert k_crit(model, t, -500.0) == pytest.approx(1 / np.linalg.eigvalsh(g).max(),
+                                                      rel=1e-9)
+    assert k_crit(model, t, -500.0) == pytest.approx(ideal - 500.0, rel=1e-9)
+    for k in (ideal, ideal + 1.0, 5000.0):
+        with pytest.raises(NoStableGain, match='statically unstable'):
+            k_crit(model, t, -k)
+        # the modified compliance then has a negative eigenvalue: the strip buckles
+        if k > ideal:
+            assert np.linalg.eigvalsh(dc_gain(model, t, extra_stiffness_n_per_m=-k)).min() < 0
+    with pytest.raises(ValueError):
+        k_crit_with_negative_stiffness(ideal, -1.0)

@@ -14,7 +14,8 @@ import time
 
 import numpy as np
 
-from .params import KGF_TO_N, PRESTRESS_MODELS, StripParameters, n_to_kgf, validate_tension
+from .params import (KGF_TO_N, PRESTRESS_MODELS, TENSION_RANGE_N, StripParameters, model_warnings,
+                     n_to_kgf, validate_tension)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -127,8 +128,9 @@ def _tensions_n(args) -> list[float]:
         try:
             out.append(validate_tension(t * KGF_TO_N))
         except ValueError:
+            lo, hi = (n_to_kgf(v) for v in TENSION_RANGE_N)
             raise ValueError(f'tension {t!r} kgf is outside the model range '
-                             f'(0.1 to 20000 kgf)') from None
+                             f'({lo:.2g} to {hi:.0f} kgf)') from None
     return out
 
 
@@ -153,13 +155,17 @@ def _dc_gain(model, args, tension_n):
 
 
 def _kcrit(model, args, tension_n):
-    from .stability import dc_gain, k_crit_equal
+    from .stability import NoStableGain, dc_gain, k_crit_equal, k_crit_with_negative_stiffness
     k_neg = float(args.negative_stiffness_n_per_m)
     if not np.isfinite(k_neg) or k_neg < 0:
         raise ValueError(f'--negative-stiffness-n-per-m must be >= 0, got {k_neg}')
-    kc = k_crit_equal(dc_gain(model, tension_n, extra_stiffness_n_per_m=-k_neg))
-    return {**_head(tension_n), 'k_crit': kc, 'negative_stiffness_n_per_m': k_neg,
-            'units': 'N/m'}
+    ideal = k_crit_equal(dc_gain(model, tension_n))
+    out = {**_head(tension_n), 'negative_stiffness_n_per_m': k_neg, 'k_crit_ideal': ideal,
+           'units': 'N/m'}
+    try:
+        return {**out, 'k_crit': k_crit_with_negative_stiffness(ideal, k_neg)}
+    except NoStableGain as exc:  # statically unstable: reported, exit status 1
+        return {**out, 'k_crit': None, 'no_stable_gain': str(exc)}
 
 
 def _reduce(model, args, tension_n):
@@ -259,7 +265,10 @@ def _print_table(command: str, results: list[dict]) -> None:
         elif command == 'kcrit':
             extra = (f" (with magnet negative stiffness {r['negative_stiffness_n_per_m']:g} N/m)"
                      if r['negative_stiffness_n_per_m'] else '')
-            print(f"  K_crit = {r['k_crit']:.1f} N/m{extra}")
+            if r['k_crit'] is None:
+                print(f"  {r['no_stable_gain']}")
+            else:
+                print(f"  K_crit = {r['k_crit']:.1f} N/m{extra}")
         elif command == 'reduce':
             print(f"  q per input {r['q_per_input']}, order {r['order']}")
             if 'basis_tensions_kgf' in r:
@@ -294,6 +303,8 @@ def main(argv=None) -> int:
         args = parser.parse_args(argv)
         tensions = _tensions_n(args)
         params = _params(args)
+        for text in model_warnings(params):
+            print(f'strip-model: warning: {text}', file=sys.stderr)
         if args.command == 'summary':
             from .summary import paper_comparison, print_comparison
             started = time.perf_counter()
@@ -322,7 +333,11 @@ def main(argv=None) -> int:
             _print_table(args.command, results)
     except BrokenPipeError:  # output piped into head & co.
         sys.stderr.close()
-    return 0
+    unstable = [r for r in results if r.get('no_stable_gain')]
+    for r in unstable:
+        print(f"strip-model: at {r['tension_kgf']:.0f} kgf: {r['no_stable_gain']}",
+              file=sys.stderr)
+    return 1 if unstable else 0
 
 
 if __name__ == '__main__':

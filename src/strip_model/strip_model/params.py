@@ -111,6 +111,14 @@ class StripParameters:
             value = getattr(self, name)
             if not isinstance(value, int) or isinstance(value, bool) or not 2 <= value <= 400:
                 raise ValueError(f'{name} must be an integer from 2 to 400, got {value!r}')
+        dx, dy = self.width_m / self.mesh_nx, self.length_m / self.mesh_ny
+        aspect = max(dx / dy, dy / dx)
+        if aspect > MAX_ELEMENT_ASPECT:
+            raise ValueError(f'elements of {dx:.3g} m x {dy:.3g} m (width_m {self.width_m:g} / '
+                             f'mesh_nx {self.mesh_nx}, length_m {self.length_m:g} / mesh_ny '
+                             f'{self.mesh_ny}) are {aspect:.0f}:1; at most '
+                             f'{MAX_ELEMENT_ASPECT:g}:1 describes plate bending: change the '
+                             'mesh or the geometry')
         if self.prestress not in PRESTRESS_MODELS:
             raise ValueError(f'prestress must be one of {PRESTRESS_MODELS}, '
                              f'got {self.prestress!r}')
@@ -127,6 +135,35 @@ class StripParameters:
         if not _finite(y) or not 0 < y < self.length_m:
             raise ValueError(f'actuator_y_m={self.actuator_y_m!r} is off the span '
                              f'(0 < y < length_m = {self.length_m:g} m)')
+
+
+COARSE_MESH = (12, 18)
+"""Below this many elements across (mesh_nx) or along (mesh_ny) K_crit comes out high:
++0.8 % at 12 x 18, +1.3 % at 10 x 15, +3.3 % at 2 x 30, +15 % at 2 x 2 (600 kgf, against
+40 x 60; +2.1 %, +3.0 %, +7.5 %, +23 % at 2000 kgf); the default 20 x 30 is +0.2 %."""
+
+MAX_ELEMENT_ASPECT = 10.0
+"""Largest ratio of an element's sides: beyond it the plate elements misrepresent bending."""
+
+
+def model_warnings(p: StripParameters) -> list[str]:
+    """What makes a valid model questionable for this line: a width outside the coils the
+    line takes, a mesh too coarse for K_crit (it comes out high, on the unsafe side)."""
+    out = []
+    lo, hi = LINE_WIDTH_RANGE_M
+    if not lo <= p.width_m <= hi:
+        out.append(f'width_m = {p.width_m:g} m is outside the coil widths of the line '
+                   f'({lo:g}-{hi:g} m)')
+    lo, hi = LINE_THICKNESS_RANGE_M
+    if not lo <= p.thickness_m <= hi:
+        out.append(f'thickness_m = {p.thickness_m:g} m is outside the coil thicknesses of '
+                   f'the line ({lo:g}-{hi:g} m)')
+    nx, ny = COARSE_MESH
+    if p.mesh_nx < nx or p.mesh_ny < ny:
+        out.append(f'mesh {p.mesh_nx} x {p.mesh_ny} elements is coarser than {nx} x {ny}: '
+                   'K_crit and the frequencies come out high (K_crit +0.8 % at 12 x 18, '
+                   '+3 % at 2 x 30, +15 % at 2 x 2 against 40 x 60 at 600 kgf)')
+    return out
 
 
 def validate_tension(tension_n: float, low_n: float = TENSION_RANGE_N[0],

@@ -168,14 +168,17 @@ def late_loops_problem(mode: str, stats: PeriodStats, answered_ever: bool,
 
 
 def plant_health(contact: str | None, dead, timed_out, started: bool, last_problem: str,
-                 late_loops: str) -> tuple[int, str]:
+                 late_loops: str, no_stable_gain: str = '') -> tuple[int, str]:
     """(level, message) of the plant, worst first: contact fault and dead channels are
-    ERROR; a command timeout (after the first step), a rejected input or loops closing
-    late in real time are WARN."""
+    ERROR; a statically unstable strip (the magnets' negative stiffness at or above
+    K_crit: no gain can hold it), a command timeout (after the first step), a rejected
+    input or loops closing late in real time are WARN."""
     if contact is not None:
         return ERROR, 'contact fault: ' + contact
     if dead:
         return ERROR, f"no answer from channel(s) {' '.join(map(str, sorted(dead)))}"
+    if no_stable_gain:
+        return WARN, no_stable_gain
     if timed_out and started:
         return WARN, f"command timeout on channel(s) {' '.join(map(str, timed_out))}"
     if last_problem:

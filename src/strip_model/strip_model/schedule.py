@@ -43,7 +43,7 @@ from .fem import build_fe_model
 from .params import StripParameters, kgf_to_n
 from .scheduler_schema import SCHEDULER_SCHEMA
 from .schema import check_number
-from .stability import dc_gain, k_crit_equal
+from .stability import NoStableGain, dc_gain, k_crit_equal, k_crit_with_negative_stiffness
 
 
 @dataclass(frozen=True)
@@ -233,7 +233,12 @@ class GainSchedule:
 
     def _set_limit(self, lim: StabilityLimit) -> None:
         self.limit = lim
-        self.k_crit_true = lim.k_crit - self.k_neg
+        try:
+            self.k_crit_true = k_crit_with_negative_stiffness(lim.k_crit, self.k_neg)
+            self.no_stable_gain = ''
+        except NoStableGain as exc:  # statically unstable: no gain is safe, K_PPF 0
+            self.k_crit_true = lim.k_crit - self.k_neg
+            self.no_stable_gain = str(exc)
         self.k_target = self.settings.margin * max(self.k_crit_true, 0.0)
         tuning = getattr(self, 'tuning', None)
         if tuning is not None:  # until the new limit's tuning comes: never above the last

@@ -9,6 +9,8 @@ lambda_max(K^1/2 g K^1/2) < 1, the negative-imaginary small-gain condition at DC
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .fem import StripFEModel
@@ -95,7 +97,36 @@ def is_stable(g: np.ndarray, gains) -> bool:
     return loop_gain(g, gains) < 1.0
 
 
+class NoStableGain(ValueError):
+    """No PPF gain stabilizes the strip: it is statically unstable before any gain."""
+
+
+def k_crit_with_negative_stiffness(k_crit_ideal: float, k_neg: float) -> float:
+    """K_crit_true = K_crit - k_neg [N/m] with a negative stiffness k_neg at every actuator.
+
+    An extra stiffness -k_neg at the actuators turns each eigenvalue lambda of g into
+    lambda / (1 - k_neg lambda) (Woodbury), so 1/lambda_max moves by exactly -k_neg while
+    k_neg < K_crit.  At k_neg >= K_crit, K(T) - k_neg B B^T has a non-positive eigenvalue:
+    the strip is statically unstable and no gain helps (NoStableGain, with the reason).
+    """
+    if not math.isfinite(k_neg) or k_neg < 0:
+        raise ValueError(f'negative stiffness must be finite and >= 0 N/m, got {k_neg!r}')
+    if k_neg >= k_crit_ideal:
+        raise NoStableGain(
+            f'no stable gain: the negative stiffness {k_neg:.1f} N/m per actuator is at or '
+            f'above K_crit = {k_crit_ideal:.1f} N/m, so the strip is statically unstable '
+            'before any PPF gain (K - k B B^T has a non-positive eigenvalue)')
+    return k_crit_ideal - k_neg
+
+
 def k_crit(model: StripFEModel, tension_n: float,
            extra_stiffness_n_per_m: float = 0.0) -> float:
-    """K_crit(T) [N/m] for equal gains, from the FE model at tension T [N]."""
+    """K_crit(T) [N/m] for equal gains, from the FE model at tension T [N].
+
+    A negative ``extra_stiffness_n_per_m`` (magnets) goes through
+    :func:`k_crit_with_negative_stiffness`: NoStableGain when it reaches K_crit.
+    """
+    if extra_stiffness_n_per_m < 0:
+        return k_crit_with_negative_stiffness(k_crit_equal(dc_gain(model, tension_n)),
+                                              -extra_stiffness_n_per_m)
     return k_crit_equal(dc_gain(model, tension_n, extra_stiffness_n_per_m))

@@ -34,6 +34,7 @@ from strip_model.plant_schema import PLANT_SCHEMA
 from strip_model.plant_supervision import (LoopCoordinator, late_loops_problem,
                                            parse_command, plant_config, plant_health)
 from strip_model.simulation import StripSimulation
+from strip_model.stability import NoStableGain, k_crit_with_negative_stiffness
 
 from strip_ros_common import qos, topics
 from strip_ros_common.main import run_node
@@ -188,7 +189,12 @@ class StripSimNode(Node):
     def status(self) -> DiagnosticStatus:
         """The plant's status (also on /diagnostics): faults, tension, limits, stats."""
         sim, s, stats = self.sim, self.sim.settings, self.loop.period()
-        k_ideal, k_true = sim.k_crit()
+        k_ideal, _ = sim.k_crit()
+        try:
+            k_true, unstable = k_crit_with_negative_stiffness(
+                k_ideal, sim.negative_stiffness_n_per_m), ''
+        except NoStableGain as exc:
+            k_true, unstable = math.nan, str(exc)
         rms, mean = sim.monitor.rms(), sim.monitor.mean()
         timed_out = [int(i) + 1 for i in np.flatnonzero(sim.timed_out_channels())]
         contact = None if sim.contact is None else (
@@ -228,7 +234,7 @@ class StripSimNode(Node):
         late = late_loops_problem(self.mode, stats, bool(self.loop.seen),
                                   self.p['realtime.min_loops_closed_pct'])
         level, message = plant_health(contact, self.loop.dead, timed_out,
-                                      sim.step_index > 0, self.last_problem, late)
+                                      sim.step_index > 0, self.last_problem, late, unstable)
         return DiagnosticStatus(level=LEVELS[level], name=Keys.NAME, message=message,
                                 hardware_id=Keys.HARDWARE_ID,
                                 values=[KeyValue(key=k, value=v) for k, v in values.items()])

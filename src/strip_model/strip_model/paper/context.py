@@ -206,45 +206,18 @@ def progress(iterable, enabled: bool, desc: str, total=None):
     return tqdm(iterable, desc=desc, total=total, leave=False, dynamic_ncols=True)
 
 
-def set_blas_threads(n: int) -> list:
-    """Set the thread count of the OpenBLAS copies bundled with numpy and scipy.
+def set_blas_threads(n: int):
+    """Limit the BLAS libraries loaded by numpy and scipy to ``n`` threads (threadpoolctl).
 
     The analyses solve many small (~175 x 175) eigenproblems; a multi-threaded OpenBLAS
     spin-waits for busy cores, which on a loaded 2-core machine made the root locus take
-    69 s instead of 5 s single-threaded (measured).  Best effort: returns the previous
-    counts of the libraries it found (empty when none), so they can be restored.
+    69 s instead of 5 s single-threaded (measured).  Returns the limiter; pass it to
+    :func:`restore_blas_threads` to go back to the previous counts.
     """
-    import ctypes
-    import glob
-    import os
-
-    import scipy
-
-    previous = []
-    dirs = [os.path.join(os.path.dirname(os.path.dirname(m.__file__)), m.__name__ + '.libs')
-            for m in (np, scipy)]
-    seen = set()
-    for folder in dirs:
-        for path in glob.glob(os.path.join(folder, '*openblas*.so*')):
-            name = os.path.basename(path)
-            if name in seen:
-                continue
-            seen.add(name)
-            try:
-                lib = ctypes.CDLL(path)
-            except OSError:
-                continue
-            for suffix in ('64_', ''):
-                setter = getattr(lib, f'scipy_openblas_set_num_threads{suffix}', None)
-                getter = getattr(lib, f'scipy_openblas_get_num_threads{suffix}', None)
-                if setter is not None and getter is not None:
-                    previous.append((setter, int(getter())))
-                    setter(int(n))
-                    break
-    return previous
+    from threadpoolctl import threadpool_limits
+    return threadpool_limits(limits=int(n), user_api='blas')
 
 
-def restore_blas_threads(previous: list) -> None:
+def restore_blas_threads(previous) -> None:
     """Undo :func:`set_blas_threads`."""
-    for setter, count in previous:
-        setter(count)
+    previous.restore_original_limits()
