@@ -17,7 +17,7 @@ from std_msgs.msg import Float64, Float64MultiArray
 from std_srvs.srv import Trigger
 from strip_model.fem import build_fe_model
 from strip_model.params import StripParameters, kgf_to_n
-from strip_model.stability import k_crit
+from strip_model.stability import dc_gain, k_crit
 from strip_ppf_controller.node import PpfControllerNode
 
 from strip_ros_common import qos, topics
@@ -118,7 +118,10 @@ def test_initial_gain_then_rise_and_fall(line):
     assert float(record['k_crit']) == pytest.approx(high / 0.8)
     assert float(record['tension_n']) == pytest.approx(T800)
     g = np.array(json.loads(record['g_m_per_n']))
-    assert g.shape == (5, 5) and g[0, 0] == pytest.approx(0.2298e-3 * 0.75, rel=0.25)
+    # the published g is the FE model's at the grid tension used (eq. 48), entry by entry
+    expected_g = dc_gain(build_fe_model(StripParameters()), float(record['tension_used_n']))
+    assert g.shape == (5, 5)
+    np.testing.assert_allclose(g, expected_g, rtol=1e-6, atol=1e-12)
     ln.send_tension(T600 + 20.0)
     low = expected_gain(T600 + 20.0)
     assert ln.spin_until(lambda: ln.k_ppf() <= low + 1e-6)
@@ -185,6 +188,7 @@ def test_parameters_validated_and_negative_stiffness(line):
 def _growing_gaps(ln, seconds, rate, start_s=0.0):
     """Publish gap samples: an exponential drift (rate [1/s]) plus 1 mm of 8 Hz, channel 2."""
     base = ln.controller.get_clock().now().nanoseconds
+    ln.gaps_start_s = base * 1e-9
     n = int(seconds * 1000)
     for k in range(n):
         t = start_s + k * 1e-3
@@ -206,9 +210,13 @@ def test_guard_trips_cuts_gain_latches_and_resets(line):
     initial = expected_gain(T600)
     assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(initial, rel=1e-9))
     assert ln.spin_until(lambda: ln.gaps.get_subscription_count() >= 2)
-    tripped_at = _growing_gaps(ln, 2.5, rate=2.0)
+    _growing_gaps(ln, 2.5, rate=2.0)
     assert ln.spin_until(lambda: ln.scheduler.guarded.tripped, timeout=2.0)
-    assert tripped_at is None or tripped_at >= 0.8  # four windows of growth
+    trip = ln.scheduler.guarded.guard.trip
+    # by the growth test (four 0.2 s windows of growth at least), before the drift
+    # 3e-4 exp(2 t) m reaches the 6 mm excursion limit (t = 1.5 s)
+    assert 'grew' in trip.reason and trip.channel == 2, trip.reason
+    assert 0.8 <= trip.time_s - ln.gaps_start_s < 1.5, trip
     assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(0.25 * initial, rel=1e-6))
     assert ln.spin_until(lambda: ln.latest().get('guard_tripped') == 'True')
     assert 'channel 2' in ln.latest()['guard_reason']

@@ -100,7 +100,12 @@ def test_lockstep_alone_publishes_and_reports_dead_channels(graph):
     assert all(abs(g - 0.015) < 1e-3 for _, gaps in probe.gaps for g in gaps)
     assert probe.clock and probe.clock[-1] <= stamps[-1] + 1e-9
     assert probe.status['timed_out_channels'] == '1 2 3 4 5'
-    assert float(probe.status['k_crit_ideal_n_per_m']) == pytest.approx(2499.7, rel=2e-3)
+    # the reduced plant's limit against the full FE model's at 600 kgf, computed here
+    from strip_model.fem import build_fe_model
+    from strip_model.params import StripParameters, kgf_to_n
+    from strip_model.stability import k_crit
+    full = k_crit(build_fe_model(StripParameters()), kgf_to_n(600.0))
+    assert float(probe.status['k_crit_ideal_n_per_m']) == pytest.approx(full, rel=2e-3)
 
 
 def test_lockstep_waits_for_the_controller_and_applies_its_force(graph):

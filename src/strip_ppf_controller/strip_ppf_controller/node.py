@@ -175,10 +175,15 @@ class PpfControllerNode(Node):
         self._trend_pub.publish(out)
 
     def _log_events(self) -> None:
-        events = self.supervisor.events
-        while events:
+        events, logger = self.supervisor.events, self.get_logger()
+        while events:  # one call per severity: rclpy fixes a call site's severity
             severity, text = events.popleft()
-            getattr(self.get_logger(), severity)(text)
+            if severity == 'error':
+                logger.error(text)
+            elif severity == 'warning':
+                logger.warning(text)
+            else:
+                logger.info(text)
 
     # --- input supervision --------------------------------------------------------------
     def _on_deadline_missed(self, status) -> None:

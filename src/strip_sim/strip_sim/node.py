@@ -251,10 +251,12 @@ class StripSimNode(Node):
         self.diag_pub.publish(arr)
         key = (st.level, st.message)
         if key != self._reported:
-            log = {DiagnosticStatus.OK: self.get_logger().info,
-                   DiagnosticStatus.WARN: self.get_logger().warning}.get(st.level,
-                                                                         self.get_logger().error)
-            log(f'status: {st.message}')
+            if st.level == DiagnosticStatus.OK:  # one call per severity (rclpy)
+                self.get_logger().info(f'status: {st.message}')
+            elif st.level == DiagnosticStatus.WARN:
+                self.get_logger().warning(f'status: {st.message}')
+            else:
+                self.get_logger().error(f'status: {st.message}')
             self._reported = key
         self._status_wall, self._status_sim = now, self.sim.time_s
         self.loop.new_period()
