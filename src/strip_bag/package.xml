@@ -7,6 +7,7 @@
   <maintainer email="dev@strip-stabilizer.invalid">Strip stabilizer developers</maintainer>
   <license>Apache-2.0</license>
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
   <exec_depend>strip_ros_common</exec_depend>
   <exec_depend>strip_model</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>

@@ -148,7 +148,12 @@ def test_sigkill_loses_at_most_about_the_last_second(tmp_path, ros_env, rclpy_co
     finally:
         reap(rec)
     bag = tmp_path / 'killed'
-    assert not (bag / 'metadata.yaml').exists()
+    # metadata.yaml is rewritten every 2 s while recording (what a restarted recorder
+    # continues from); the killed split itself has no summary, as info reports below
+    if (bag / 'metadata.yaml').exists():
+        import yaml
+        meta = yaml.safe_load((bag / 'metadata.yaml').read_text())
+        assert meta['rosbag2_bagfile_information']['relative_file_paths'] == ['killed_0.mcap']
     info = subprocess.run(STRIP_BAG + ['info', str(bag)], capture_output=True, text=True,
                           timeout=60)
     assert info.returncode == 0 and 'damaged' in info.stdout, info.stdout + info.stderr

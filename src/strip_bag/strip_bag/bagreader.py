@@ -109,12 +109,13 @@ def open_bag(path) -> Bag:
             metadata = yaml.safe_load(meta_path.read_text())['rosbag2_bagfile_information']
         except (yaml.YAMLError, KeyError, TypeError, UnicodeDecodeError) as exc:
             problem = f'metadata.yaml unreadable ({type(exc).__name__}); using the .mcap files'
+    # a split set: the files metadata.yaml names and any it does not know yet (the split
+    # a killed recorder was writing), in split order; splits deleted by retention are gone
     files = []
     if metadata:
         files = [path / f for f in metadata.get('relative_file_paths', [])
                  if (path / f).is_file()]
-    if not files:
-        files = sorted(path.glob('*.mcap'), key=_split_index)
+    files = sorted(set(files) | set(path.glob('*.mcap')), key=_split_index)
     if not files:
         raise BagError(f'{path} holds no .mcap file (not a bag folder, or an empty bag)')
     if all(f.stat().st_size == 0 for f in files):

@@ -45,6 +45,25 @@ def build_parser() -> argparse.ArgumentParser:
     rec.add_argument('--chunk-size', type=_positive(int), default=1 << 20, metavar='BYTES')
     rec.add_argument('--max-bag-size', type=_positive(int), default=0, metavar='BYTES')
     rec.add_argument('--max-bag-duration', type=_positive(float), default=0.0, metavar='S')
+    rec.add_argument('--keep-size', type=_positive(int), default=0, metavar='BYTES',
+                     help='retention: delete the oldest whole splits beyond this size')
+    rec.add_argument('--keep-duration', type=_positive(float), default=0.0, metavar='S',
+                     help='retention: delete the splits that ended more than S before the '
+                     'newest message')
+    rec.add_argument('--min-free-space', type=_positive(int), default=64_000_000,
+                     metavar='BYTES', help='below this free space, close the bag cleanly, '
+                     'stop writing and raise an alarm')
+    rec.add_argument('--resume', action='store_true',
+                     help='continue the bag DIR/NAME in a new split (a restarted recorder)')
+    rec.add_argument('--gap-reason', metavar='TEXT', help='why the recording was interrupted '
+                     '(with --resume; stored with the gap)')
+    rec.add_argument('--no-continuous', action='store_true',
+                     help='no continuous recording (with --snapshot: only the fault bags)')
+    rec.add_argument('--snapshot', action='store_true',
+                     help='ring buffer: a bag of the time around every fault (a status '
+                     'turning ERROR) and every call of ~/snapshot, in DIR/NAME/snapshots/')
+    rec.add_argument('--snapshot-before', type=_positive(float), default=60.0, metavar='S')
+    rec.add_argument('--snapshot-after', type=_positive(float), default=60.0, metavar='S')
     rec.add_argument('--queue-size', type=_positive(int), default=200_000, metavar='N')
     rec.add_argument('--discovery-period', type=_positive(float), default=0.5, metavar='S')
 
@@ -90,7 +109,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def cmd_record(args) -> int:
-    from strip_bag.bagwriter import BagWriter, QueuedBagWriter, copy_into_bag
+    from strip_bag.bagwriter import BagWriter, QueuedBagWriter, SnapshotRing, copy_into_bag
     from strip_bag.record import bag_folder
     output = Path(args.output)
     for label, path in (('parameter file', args.params_file), ('scenario', args.scenario)):
@@ -98,31 +117,56 @@ def cmd_record(args) -> int:
             raise UsageError(f'{label} {path} does not exist')
     if args.name and (os.sep in args.name or args.name in ('.', '..')):
         raise UsageError(f'--name must be a plain folder name, not {args.name!r}')
+    if args.no_continuous and not args.snapshot:
+        raise UsageError('--no-continuous without --snapshot would record nothing')
+    if args.resume and not args.name:
+        raise UsageError('--resume needs the --name of the bag to continue')
     folder = bag_folder(output, args.name)
-    if folder.exists():
+    if folder.exists() and not args.resume:
         raise UsageError(f'{folder} exists already; choose another --name')
     try:
         output.mkdir(parents=True, exist_ok=True)
         if not os.access(output, os.W_OK):
             raise PermissionError(13, 'Permission denied')
-        bag = BagWriter(folder, compression=args.compression, chunk_size=args.chunk_size,
-                        chunk_interval_s=args.chunk_interval, max_bag_size=args.max_bag_size,
-                        max_bag_duration_s=args.max_bag_duration)
-        if args.params_file:
-            copy_into_bag(bag, args.params_file, 'params.yaml')
-        if args.scenario:
-            copy_into_bag(bag, args.scenario, 'scenario.yaml')
+        options = dict(compression=args.compression, chunk_size=args.chunk_size,
+                       chunk_interval_s=args.chunk_interval)
+        ring = None
+        if args.snapshot:
+            ring = SnapshotRing(folder / 'snapshots', folder.name + '_snapshot',
+                                args.snapshot_before, args.snapshot_after,
+                                bag_options=options)
+        if args.no_continuous:
+            bag = None
+            folder.mkdir(exist_ok=True)
+        else:
+            bag = BagWriter(folder, max_bag_size=args.max_bag_size,
+                            max_bag_duration_s=args.max_bag_duration, keep_bytes=args.keep_size,
+                            keep_duration_s=args.keep_duration,
+                            min_free_bytes=args.min_free_space, resume=args.resume, **options)
+        for label, path, stored in (('parameter file', args.params_file, 'params.yaml'),
+                                    ('scenario', args.scenario, 'scenario.yaml')):
+            if path and bag is not None:
+                if not (args.resume and (folder / stored).exists()):
+                    copy_into_bag(bag, path, stored)
+                else:
+                    bag.add_attachment(stored, Path(path).read_bytes())
+            if path and ring is not None:
+                ring.add_attachment(stored, Path(path).read_bytes())
         session = {'started': time.strftime('%Y-%m-%dT%H:%M:%S%z'),
                    'host': platform.node(), 'command': ' '.join(sys.argv),
                    'params_file': str(args.params_file or ''),
                    'scenario_file': str(args.scenario or ''),
                    'ros_domain_id': os.environ.get('ROS_DOMAIN_ID', '0')}
-        bag.add_metadata('strip_bag_session', session)
-        bag.custom_data.update({'strip_bag.' + k: v for k, v in session.items()})
+        if bag is not None:
+            bag.add_metadata('strip_bag_session', session)
+            bag.custom_data.update({'strip_bag.' + k: v for k, v in session.items()})
+        if ring is not None:
+            ring.metadata.append(('strip_bag_session', session))
     except OSError as exc:
         raise UsageError(f'cannot write the bag in {output}: {exc.strerror or exc}') from None
     from strip_bag.record import run
-    return run(QueuedBagWriter(bag, args.queue_size), args.topics, args.discovery_period)
+    return run(QueuedBagWriter(bag, args.queue_size, snapshot=ring), args.topics,
+               args.discovery_period, args.gap_reason)
 
 
 def cmd_play(args) -> int:

@@ -5,6 +5,12 @@ a raw (serialized CDR) subscription whose QoS matches its publishers the way ros
 chooses it: reliable only if every publisher is reliable (a best-effort subscription
 receives from both), transient-local only if every publisher is (to get latched values).
 Callbacks only put bytes in a queue; a writer thread compresses and writes.
+
+With a snapshot ring (``--snapshot``), every status on /diagnostics that turns ERROR (guard
+trip, contact, a channel's fault, a dead channel) and every call of the
+``~/snapshot`` service (std_srvs/Trigger: an operator's request) writes the time around
+it to a bag of its own.  A recorder restarted into its bag (``--resume``) records the
+gap as a WARN status on /diagnostics in the bag and in metadata.yaml.
 """
 
 import signal
@@ -23,6 +29,8 @@ from rclpy.node import Node
 from rclpy.parameter import parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import serialize_message
+from std_srvs.srv import Trigger
 
 from strip_bag import msgdefs
 from strip_bag.bagwriter import INFINITE_DURATION, QueuedBagWriter
@@ -93,7 +101,7 @@ class Recorder(Node):
     """Subscribes raw to the graph's topics and feeds a QueuedBagWriter."""
 
     def __init__(self, writer: QueuedBagWriter, topics=None, discovery_period_s=0.5,
-                 **kwargs):
+                 gap_reason=None, **kwargs):
         super().__init__('strip_bag_recorder', **kwargs)
         self.writer = writer
         self.wanted = set(topics) if topics else None
@@ -110,10 +118,61 @@ class Recorder(Node):
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_timer(discovery_period_s, self.discover)
         self.create_timer(1.0, self.publish_diagnostics)
+        self.snapshots_requested = 0
+        self._levels: dict[str, int] = {}
+        if writer.snapshot is not None:
+            self.create_subscription(DiagnosticArray, graph_topics.DIAGNOSTICS,
+                                     self._watch_faults, graph_qos.events())
+            self.create_service(Trigger, '~/snapshot', self._on_snapshot_request)
         for name, (type_name, offered) in known_topics().items():
             if self.wanted is None or name in self.wanted:
                 self.subscribe(name, type_name, [offered])
+        self.gap = None
+        bag = writer.bag
+        if bag is not None and bag.resumed_after_ns is not None:
+            self._record_gap(bag.resumed_after_ns, gap_reason or 'recorder restarted')
         self.discover()
+
+    def _record_gap(self, last_ns, reason):
+        """The hole a restart left: WARN status written into the bag and published."""
+        now = time.time_ns()
+        gap_s = (now - last_ns) * 1e-9
+        self.gap = (last_ns, now, reason)
+        status = DiagnosticStatus(level=DiagnosticStatus.WARN, name='strip_bag: recorder',
+                                  hardware_id='strip_bag',
+                                  message=f'gap in the recording: {gap_s:.2f} s ({reason})')
+        status.values = [KeyValue(key='gap_start_ns', value=str(last_ns)),
+                         KeyValue(key='gap_end_ns', value=str(now)),
+                         KeyValue(key='gap_s', value=f'{gap_s:.3f}'),
+                         KeyValue(key='reason', value=reason)]
+        msg = DiagnosticArray(status=[status])
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self.writer.call(self.writer.bag.add_gap, last_ns, now, reason)
+        topic_id = self.topic_ids.get((graph_topics.DIAGNOSTICS,
+                                       'diagnostic_msgs/msg/DiagnosticArray'))
+        if topic_id is not None:
+            self.writer.put(topic_id, serialize_message(msg), now)
+        self.diagnostics_pub.publish(msg)
+        self.get_logger().warning(status.message)
+
+    def _watch_faults(self, msg):
+        """A status that turns ERROR is a fault: snapshot around it."""
+        for st in msg.status:
+            level = st.level[0] if isinstance(st.level, bytes) else int(st.level)
+            before = self._levels.get(st.name, 0)
+            self._levels[st.name] = level
+            if level == DiagnosticStatus.ERROR[0] and before != level \
+                    and st.name != 'strip_bag: recorder':
+                self.writer.trigger_snapshot(f'{st.name}: {st.message}')
+                self.get_logger().info(f'snapshot: {st.name}: {st.message}')
+
+    def _on_snapshot_request(self, request, response):
+        self.snapshots_requested += 1
+        self.writer.trigger_snapshot(f'requested on {self.get_fully_qualified_name()}'
+                                     '/snapshot')
+        response.success = True
+        response.message = 'snapshot of the time around now will be written'
+        return response
 
     def discover(self):
         """Subscribes to every new (wanted) topic of a known message type; asks every new
@@ -137,8 +196,8 @@ class Recorder(Node):
         key = (name, type_name)
         try:
             cls = message_class(type_name)
-            topic_id = self.writer.call(self.writer.bag.add_topic, name, type_name,
-                                        [qos_to_dict(q) for q in offered_qos])
+            topic_id = self.writer.add_topic(name, type_name,
+                                             [qos_to_dict(q) for q in offered_qos])
         except (ImportError, AttributeError, msgdefs.MessageDefinitionError) as exc:
             self.skipped[key] = str(exc)
             self.get_logger().warning(f'not recording {name} ({type_name}): {exc}')
@@ -190,8 +249,7 @@ class Recorder(Node):
         self.parameters[fqn] = values
         text = yaml.safe_dump({fqn: {'ros__parameters': values}}, sort_keys=True)
         try:
-            self.writer.call(self.writer.bag.add_attachment,
-                             f'parameters/{fqn.strip("/")}.yaml', text.encode())
+            self.writer.add_attachment(f'parameters/{fqn.strip("/")}.yaml', text.encode())
         except OSError as exc:
             self.get_logger().error(f'cannot store the parameters of {fqn}: {exc}')
             return
@@ -218,22 +276,36 @@ class Recorder(Node):
             if not self._reported_error:
                 self._reported_error = True
                 self.get_logger().error(f'{w.error}: messages are being discarded')
+        elif w.snapshot_error:
+            status.level, status.message = DiagnosticStatus.ERROR, w.snapshot_error
         elif w.dropped:
             status.level = DiagnosticStatus.WARN
             status.message = f'{w.dropped} messages dropped (writer queue full)'
+        elif self.gap is not None and time.time_ns() - self.gap[1] < 10e9:
+            status.level = DiagnosticStatus.WARN
+            status.message = (f'recording again after a gap of '
+                              f'{(self.gap[1] - self.gap[0]) * 1e-9:.2f} s ({self.gap[2]})')
         else:
-            status.level, status.message = DiagnosticStatus.OK, 'recording'
-        values = {'bag': str(w.bag.bag_dir), 'file': w.bag.files[-1]['path'],
-                  'topics': len(self.topic_ids), 'received': w.received,
+            status.level = DiagnosticStatus.OK
+            status.message = 'recording' if w.bag is not None else 'snapshots only'
+        values = {'topics': len(self.topic_ids), 'received': w.received,
                   'written': w.written, 'dropped': w.dropped, 'lost_after_error': w.lost,
-                  'queue_depth': w.queue.qsize(), 'bytes': w.bag.bytes_written}
+                  'queue_depth': w.queue.qsize()}
+        if w.bag is not None:
+            values.update({'bag': str(w.bag.bag_dir), 'file': w.bag.files[-1]['path'],
+                           'splits': len(w.bag.files), 'deleted_splits': len(w.bag.deleted),
+                           'bytes': w.bag.bytes_written})
+        if w.snapshot is not None:
+            values.update({'snapshots': len(w.snapshot.written),
+                           'snapshot_open': w.snapshot.active is not None,
+                           'snapshot_dir': str(w.snapshot.parent)})
         status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
         msg = DiagnosticArray(status=[status])
         msg.header.stamp = self.get_clock().now().to_msg()
         self.diagnostics_pub.publish(msg)
 
 
-def run(writer: QueuedBagWriter, topics, discovery_period_s) -> int:
+def run(writer: QueuedBagWriter, topics, discovery_period_s, gap_reason=None) -> int:
     """Spins the recorder until SIGINT/SIGTERM; closes the bag.  Returns the exit code."""
     from rclpy.experimental import EventsExecutor
     stop = threading.Event()
@@ -242,10 +314,11 @@ def run(writer: QueuedBagWriter, topics, discovery_period_s) -> int:
         signal.signal(sig, lambda *_: stop.set())
     node = None
     try:
-        node = Recorder(writer, topics, discovery_period_s)
+        node = Recorder(writer, topics, discovery_period_s, gap_reason)
         executor = EventsExecutor()
         executor.add_node(node)
-        print(f'strip-bag: recording to {writer.bag.bag_dir}', flush=True)
+        where = writer.folder if writer.folder is not None else writer.snapshot.parent
+        print(f'strip-bag: recording to {where}', flush=True)
         while not stop.is_set() and rclpy.ok():
             executor.spin_once(timeout_sec=0.1)
         _drain(executor, writer)
@@ -260,10 +333,15 @@ def run(writer: QueuedBagWriter, topics, discovery_period_s) -> int:
         finally:
             ok = writer.close()
     bag = writer.bag
-    print(f'strip-bag: {writer.written} messages in {bag.bag_dir} '
-          f'({len(bag.files)} file(s)); dropped {writer.dropped}', file=sys.stderr)
+    if bag is not None:
+        print(f'strip-bag: {writer.written} messages in {bag.bag_dir} '
+              f'({len(bag.files)} file(s), {len(bag.deleted)} deleted by retention); '
+              f'dropped {writer.dropped}', file=sys.stderr)
+    if writer.snapshot is not None:
+        print(f'strip-bag: {len(writer.snapshot.written)} snapshot(s) in '
+              f'{writer.snapshot.parent}', file=sys.stderr)
     if not ok:
-        print(f'strip-bag: error: {writer.error}', file=sys.stderr)
+        print(f'strip-bag: error: {writer.error or writer.snapshot_error}', file=sys.stderr)
         return 1
     return 0
 
@@ -285,12 +363,12 @@ def _drain(executor, writer, idle_s: float = 0.3, limit_s: float = 4.0) -> None:
 
 def _store_final_parameters(node, writer):
     """parameters.yaml (bag folder and attachment): every node's parameters at the end."""
-    if not node.parameters or writer.error:
+    if not node.parameters or writer.error or writer.bag is None:
         return
     text = node.parameters_yaml()
     try:
         (writer.bag.bag_dir / 'parameters.yaml').write_text(text)
-        writer.call(writer.bag.add_attachment, 'parameters.yaml', text.encode())
+        writer.add_attachment('parameters.yaml', text.encode())
     except OSError as exc:
         node.get_logger().error(f'cannot write parameters.yaml: {exc}')
 

@@ -65,7 +65,11 @@ def sliding_stats(t, w, window_s):
     rms = np.column_stack([r[0] for r in rows])
     peak = np.column_stack([r[1] for r in rows])
     mean = np.column_stack([r[2] for r in rows])
-    return tw, rms, peak, mean, dt
+    # a window across a hole in the recording (a restarted recorder's gap) would mix two
+    # stretches of time: such windows are left out
+    span = t[n - 1::step][:len(tw)] - t[:len(t) - n + 1:step][:len(tw)]
+    whole = span <= window_s + 1.0  # a restart leaves >= 1 s; lost DDS samples do not
+    return tw[whole], rms[whole], peak[whole], mean[whole], dt
 
 
 def flatness_error(mean):
