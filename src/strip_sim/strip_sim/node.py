@@ -189,10 +189,10 @@ class StripSimNode(Node):
     def status(self) -> DiagnosticStatus:
         """The plant's status (also on /diagnostics): faults, tension, limits, stats."""
         sim, s, stats = self.sim, self.sim.settings, self.loop.period()
-        k_ideal, _ = sim.k_crit()
+        k_ideal, k_true = sim.k_crit()  # the true limit includes a plant mismatch
+        unstable = ''
         try:
-            k_true, unstable = k_crit_with_negative_stiffness(
-                k_ideal, sim.negative_stiffness_n_per_m), ''
+            k_crit_with_negative_stiffness(k_ideal, sim.negative_stiffness_n_per_m)
         except NoStableGain as exc:
             k_true, unstable = math.nan, str(exc)
         rms, mean = sim.monitor.rms(), sim.monitor.mean()
