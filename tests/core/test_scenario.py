@@ -163,9 +163,16 @@ def test_status_line():
     assert 'waiting for the plant' in line and 'faults: a; b; +2 more' in line
 
 
+# A child inherits an ignored or blocked SIGINT from the test process (seen in the full
+# suite): each child takes the default KeyboardInterrupt handler first, as a fresh
+# interactive start would give it.
+_SIGINT_DEFAULT = ('import signal as _s\n_s.signal(_s.SIGINT, _s.default_int_handler)\n'
+                   '_s.pthread_sigmask(_s.SIG_UNBLOCK, {_s.SIGINT})\n')
+
+
 def _child(tmp_path, name, code):
-    return Child(name, [sys.executable, '-c', code], tmp_path / f'{name}.log',
-                 ready_line='ready')
+    return Child(name, [sys.executable, '-c', _SIGINT_DEFAULT + code],
+                 tmp_path / f'{name}.log', ready_line='ready')
 
 
 def test_process_manager_escalates_and_reaps(tmp_path):

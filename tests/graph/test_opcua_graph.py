@@ -23,6 +23,7 @@ import yaml
 sys.path.append(str(Path(__file__).resolve().parents[1] / 'opcua'))
 from opcua_helpers import PASSWORDS, client_certificate, free_port, secure_client, write_users  # noqa: E402
 
+from asyncua import ua  # noqa: E402
 from strip_opcua import model  # noqa: E402
 
 pytestmark = [pytest.mark.graph, pytest.mark.slow]
@@ -161,6 +162,21 @@ async def _node(client, *path):
     return await root.get_child([f'{idx}:{p}' for p in path]) if path else root, idx
 
 
+async def _initial_data(nodes, timeout_s=60.0):
+    """Wait until every node has its first value from ROS (BadWaitingForInitialData
+    before: the server is up before the first line status reaches it)."""
+    deadline = time.monotonic() + timeout_s
+    for n in nodes:
+        while True:
+            try:
+                await n.read_value()
+                break
+            except ua.uaerrors.BadWaitingForInitialData:
+                if time.monotonic() > deadline:
+                    raise
+                await asyncio.sleep(0.2)
+
+
 def test_browse_the_documented_paths_and_read_what_ros_says(line):
     watch = line['watch']
 
@@ -172,14 +188,13 @@ def test_browse_the_documented_paths_and_read_what_ros_says(line):
                 await root.get_child([f'{idx}:{p}' for p in var.path])
             for name in model.METHODS:
                 await root.get_child(f'{idx}:{name}')
+            nodes = [(await _node(client, *path))[0] for path in (
+                ('Scheduler', 'KPpf'), ('Channels', 'Channel2', 'VibrationRms'),
+                ('Line', 'State'), ('Channels', 'Channel2', 'Trend', 'Gap'))]
+            await _initial_data(nodes)
             watch.spin(0.3)
             ros = watch.line
-            k_ppf = await (await _node(client, 'Scheduler', 'KPpf'))[0].read_value()
-            rms = await (await _node(client, 'Channels', 'Channel2', 'VibrationRms'))[0] \
-                .read_value()
-            state = await (await _node(client, 'Line', 'State'))[0].read_value()
-            gap = await (await _node(client, 'Channels', 'Channel2', 'Trend', 'Gap'))[0] \
-                .read_value()
+            k_ppf, rms, state, gap = [await n.read_value() for n in nodes]
             return ros, k_ppf, rms, state, gap
     ros, k_ppf, rms, state, gap = run(check())
     assert state == ros['line']['state'] == 'running'
