@@ -24,41 +24,15 @@ import time
 
 import numpy as np
 import scipy.signal as sig
-from strip_model.control import ChannelController, ChannelSettings, ToneSettings
+from strip_model.control import ToneSettings
 from strip_model.params import kgf_to_n
 from strip_model.simulation import PlantConfig, RuntimeSettings, StripSimulation
-from strip_model.tuning import BandSettings, BroadbandTuner, tone_path_settings
+from strip_model.tuning import BandSettings, BroadbandTuner, closed_loop_run, tone_path_settings
 
 
 def run_phase(sim, tension_n, tuning, tones, force, seconds, k_int, tone_on=True):
-    sim.reset()
     sim.update_settings(eccentricity_enabled=tone_on)
-    sim.set_tension(tension_n)
-    sim.step_index = 0
-    sim._eccentricity_phase_rad = 0.0
-    sim.command_time_s[:] = -math.inf
-    f = sim.set_line_speed(2.0)
-    chans = None
-    if tuning is not None:
-        settings = ChannelSettings(k_ppf=tuning.k_ppf, filter_damping=tuning.filter_damping,
-                                   filter_frequency_hz=tuning.filter_frequency_hz,
-                                   k_int=k_int)
-        chans = [ChannelController(settings, None if tones is None else tones[i])
-                 for i in range(5)]
-        for c in chans:
-            if c.tone is not None:
-                c.set_tone_frequency(f)
-    steps = int(round(seconds * 1000))
-    out = np.empty((steps, 5))
-    sample = sim.current_sample()
-    for k in range(steps):
-        w = 0.015 - sample.gaps_m
-        u = np.zeros(5) if chans is None else np.array(
-            [c.step(float(w[i]), 1e-3) for i, c in enumerate(chans)])
-        sim.set_command([1, 2, 3, 4, 5], u + force[k])
-        sample = sim.step()
-        out[k] = sample.displacement_m
-    return out, f
+    return closed_loop_run(sim, tension_n, tuning, tones, seconds, k_int, force_n=force)
 
 
 def mean_square(y):
@@ -96,8 +70,8 @@ def main() -> None:
                                    ('broadband + tone rejection', best, tones)):
             # the same noise with and without the roll tone: by linearity their difference
             # is the tone's response, the run without it the broadband one
-            y, f = run_phase(sim, t, tuning, tone, force, args.phase_s, args.k_int)
-            y_noise, _ = run_phase(sim, t, tuning, tone, force, args.phase_s, args.k_int,
+            y = run_phase(sim, t, tuning, tone, force, args.phase_s, args.k_int)
+            y_noise = run_phase(sim, t, tuning, tone, force, args.phase_s, args.k_int,
                                    tone_on=False)
             total = mean_square(y[-n_meas:])
             tone_ms = mean_square((y - y_noise)[-n_meas:])

@@ -9,10 +9,18 @@ measures on the plant side: the share of samples answered by every channel befor
 next sample (loops closed), and the latency from publishing a gap sample to receiving
 its force command (p50/p99/max per status period).  CPU per process from /proc.
 Variants: real time at 1 kHz; real time with the plant and controller under
-SCHED_FIFO (chrt -f 50, strip-line's default) if the machine allows; lockstep
-(simulated s per wall s).  The variants run interleaved, one run each per round, so
+SCHED_FIFO (chrt -f 50, strip-line's default) if the machine allows, with one controller
+process or one per channel; lockstep (simulated s per wall s): the default (one sample of
+computation delay, pipelined), without the delay (no pipelining) and with one controller
+process per channel.  The variants run interleaved, one run each per round, so
 that all see the same machine.  Prints one JSON document (medians over the runs, the
 machine's busy and steal shares from /proc/stat).  Never fails on speed.
+
+The bare rclpy round trip of the machine (bench_roundtrip.py: one echo process, 5-value
+JointState on the control-stream QoS) is measured in every round right before the
+variants, so the figures carry the floor of the same run (``round_trip_floor_us``) and
+the lockstep efficiency = speed x round-trip p50 / 1 ms, a ratio that holds across
+machines and hours (1.0: a lockstep sample costs one bare round trip).
 
 --foxglove: every variant runs twice per round, interleaved, with the line's Foxglove
 server (`strip-bag live`, as strip-line starts it): once with no client, once with one
@@ -61,7 +69,11 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
     line.fifo_priority 50: plant and controller under SCHED_FIFO 50.  extras: 'status'
     adds strip_status (line status, diagnostics aggregation); 'notrend' runs the
     controller without its /strip/gap_trend blocks (the cost of the line status on the
-    loop is the difference); 'foxglove' adds the line's Foxglove server (strip-bag live)
+    loop is the difference); 'nodelay' runs the plant with computation_delay_samples 0
+    (the paper's zero-delay loop; lockstep then waits for the answer to each sample
+    instead of pipelining); 'per_channel' one
+    controller process per channel (line.controllers per_channel); 'foxglove' adds
+    the line's Foxglove server (strip-bag live)
     with no client, 'foxglove_client' the server and one full-rate client; 'opcua'
     adds strip_opcua with two clients (their own processes) subscribed to every
     variable at 100 ms over Basic256Sha256."""
@@ -83,8 +95,22 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
                                               'tension_min_n': 400 * KGF,
                                               'tension_max_n': 1500 * KGF}),
     }
+    if 'nodelay' in extras:  # no computation delay: no pipelining in lockstep
+        nodes['strip_sim'][1]['computation_delay_samples'] = 0
+    if 'per_channel' in extras:  # line.controllers per_channel: one process per channel
+        del nodes['strip_ppf_controller']
+        for c in range(1, 6):
+            nodes[f'strip_ppf_controller_{c}'] = ('strip_ppf_controller',
+                                                  {'use_sim_time': True, 'channel': c})
+        nodes['gain_scheduler'][1]['controller_nodes'] = [
+            f'/strip_ppf_controller_{c}' for c in range(1, 6)]
+        if mode == 'lockstep':  # as strip-line gives them
+            for c in range(1, 6):
+                nodes[f'strip_ppf_controller_{c}'][1]['input_timeout_s'] = 1.0
     if 'notrend' in extras:  # the controller without its trend blocks (baseline)
-        nodes['strip_ppf_controller'][1]['trend_block_samples'] = 0
+        for name, (exe, params) in nodes.items():
+            if exe == 'strip_ppf_controller':
+                params['trend_block_samples'] = 0
     if 'status' in extras:
         nodes['strip_status'] = ('strip_status', {'use_sim_time': True})
     clients = []
@@ -111,7 +137,8 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
     ex.add_node(node)
     node.create_subscription(DiagnosticStatus, topics.PLANT_STATUS, lambda m: statuses.append(
         (time.monotonic(), {kv.key: kv.value for kv in m.values})), qos.latched())
-    tension = node.create_publisher(Float64, topics.TENSION, qos.latched())
+    # the line's true tension: the plant follows it (its meter publishes /strip/tension)
+    tension = node.create_publisher(Float64, topics.TENSION_TRUE, qos.latched())
     tension.publish(Float64(data=600 * KGF))
     try:
         if record:
@@ -132,7 +159,8 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
         for name, (exe, _) in nodes.items():
             argv = [str(BIN / exe), '--ros-args', '--params-file', str(params),
                     '-r', f'__node:={name}']
-            if name in ('strip_sim', 'strip_ppf_controller') and sched == 'fifo':
+            if (name == 'strip_sim' or name.startswith('strip_ppf_controller')) \
+                    and sched == 'fifo':
                 argv = ['chrt', '-f', '50'] + argv
             pm.start(Child(name, argv, tmp / f'{name}.log', env=env))
 
@@ -260,7 +288,9 @@ def main() -> int:
     ap.add_argument('--variants', default='all',
                     help="comma list of mode:sched[:extra+extra], e.g. "
                          "'realtime:normal:notrend,realtime:normal:status'; extras: status, "
-                         "notrend, foxglove, foxglove_client, opcua")
+                         "notrend, nodelay, per_channel, foxglove, foxglove_client, opcua")
+    ap.add_argument('--round-trips', type=int, default=1000,
+                    help='bare round trips measured per round (0: none)')
     ap.add_argument('--foxglove', action='store_true',
                     help='each variant with the Foxglove server: no client, and one '
                     'client subscribed to everything at full rate')
@@ -270,8 +300,10 @@ def main() -> int:
     if args.variants == 'all':
         variants = [('realtime', 'normal', ('notrend',)), ('realtime', 'normal', ('status',)),
                     ('realtime', 'normal', ('status', 'opcua'))] + \
-            [('realtime', 'fifo', ())] * fifo_ok + \
-            [('lockstep', 'normal', ())]  # strip-line runs lockstep without SCHED_FIFO
+            [('realtime', 'fifo', ()), ('realtime', 'fifo', ('per_channel',))] * fifo_ok + \
+            [('lockstep', 'normal', ()), ('lockstep', 'normal', ('nodelay',)),
+             ('lockstep', 'normal', ('per_channel',))]
+        # strip-line runs lockstep without SCHED_FIFO
     else:
         variants = []
         for v in args.variants.split(','):
@@ -288,13 +320,28 @@ def main() -> int:
         variants = [(mode, sched, extras + (f,)) for mode, sched, extras in variants
                     for f in ('foxglove', 'foxglove_client')]
     runs = {v: [] for v in variants}
+    floors = []
+    sys.path.insert(0, str(Path(__file__).parent))
+    from bench_roundtrip import round_trip
     for _ in range(args.runs):  # interleaved, so that every variant sees the same machine
+        if args.round_trips:
+            floors.append(round_trip(args.round_trips))
         for mode, sched, extras in variants:
             with tempfile.TemporaryDirectory() as tmp:
                 runs[(mode, sched, extras)].append(run_graph(mode, args.seconds, sched, True,
                                                              Path(tmp), extras))
+    if floors:
+        result['round_trip_floor_us'] = {k: float(np.median([f[k] for f in floors]))
+                                         for k in ('p50_us', 'p99_us', 'max_us')}
+        result['round_trip_floor_us']['each_round'] = floors
     for (mode, sched, extras), rs in runs.items():
-        result[f'{mode}_{sched}_recording' + ''.join(f'_{e}' for e in extras)] = median_of(rs)
+        key = f'{mode}_{sched}_recording' + ''.join(f'_{e}' for e in extras)
+        result[key] = median_of(rs)
+        if mode == 'lockstep' and floors:
+            # speed x floor p50 / 1 ms, round by round (each with its own floor)
+            eff = [r['sim_s_per_wall_s'] * f['p50_us'] / 1000.0 for r, f in zip(rs, floors)]
+            result[key]['efficiency'] = round(float(np.median(eff)), 3)
+            result[key]['efficiency_each_round'] = [round(e, 3) for e in eff]
     result['machine']['load_avg_at_end'] = os.getloadavg()
     print(json.dumps(result, indent=1))
     return 0

@@ -7,7 +7,8 @@ estimate_dc_gain, k_crit_with_sigma and fit_calibration.  Prints JSON per tensio
 plant's true K_crit, the measured one with its standard uncertainty, the nominal and
 calibrated model's; the fitted parameters against the truth; wall times.  Never fails.
 
-    .venv/bin/python bench/bench_identify.py [--short] [--air-knife-n 0.2]
+    .venv/bin/python bench/bench_identify.py [--short] [--air-knife-n 0.2] \
+        [--reading-offset-n 500 [--hold-offset]]
 """
 
 import argparse
@@ -18,6 +19,7 @@ import time
 
 import numpy as np
 
+from strip_bag.identify import OFFSET_MIN_TENSIONS
 from strip_model.identification import (
     CommissioningPlan,
     estimate_dc_gain,
@@ -40,6 +42,10 @@ def main() -> int:
     ap.add_argument('--actuator-model', default='ideal', choices=('ideal', 'electromagnet'))
     ap.add_argument('--thickness-scale', type=float, default=1.03)
     ap.add_argument('--reading-scale', type=float, default=1.04)
+    ap.add_argument('--reading-offset-n', type=float, default=0.0,
+                    help='tension meter offset [N]; fitted with 3 tensions or more')
+    ap.add_argument('--hold-offset', action='store_true',
+                    help='hold the offset at 0 in the fit (to see what fitting it brings)')
     args = ap.parse_args()
     plan = CommissioningPlan()
     if args.short:
@@ -50,7 +56,8 @@ def main() -> int:
                          actuator_model=args.actuator_model)
     settings = RuntimeSettings(sensor_noise_m=3e-6, air_knife_enabled=args.air_knife_n > 0,
                                air_knife_rms_n=max(args.air_knife_n, 0.01),
-                               tension_reading_scale=args.reading_scale)
+                               tension_reading_scale=args.reading_scale,
+                               tension_reading_offset_n=args.reading_offset_n)
     sim = StripSimulation(config, plan.tensions_n[0], settings)
     start = time.perf_counter()
     record = simulate_commissioning(sim, plan)
@@ -59,12 +66,14 @@ def main() -> int:
     estimates = estimate_dc_gain(record, roll_hz=5.0)
     t_est = time.perf_counter() - start
     start = time.perf_counter()
-    fit = fit_calibration(estimates, StripParameters(), sim.negative_stiffness_n_per_m)
+    fit_offset = len(estimates) >= OFFSET_MIN_TENSIONS and not args.hold_offset
+    fit = fit_calibration(estimates, StripParameters(), sim.negative_stiffness_n_per_m,
+                          fit_offset=fit_offset)
     t_fit = time.perf_counter() - start
     cal = fit.calibration
     rows = []
     for e in estimates:
-        true_t = e.tension_reading_n / args.reading_scale
+        true_t = (e.tension_reading_n - args.reading_offset_n) / args.reading_scale
         g_true = sim.true_dc_gain(true_t)
         k_meas, k_sigma = k_crit_with_sigma(e.g_sym, e.covariance)
         check = next(c for c in cal.checks
@@ -85,6 +94,9 @@ def main() -> int:
     truth = list(K_MISMATCH) + [args.reading_scale, args.thickness_scale]
     values = list(cal.negative_stiffness_n_per_m) + [cal.tension_reading_scale,
                                                      cal.thickness_scale]
+    if fit_offset:
+        truth.append(args.reading_offset_n)
+        values.append(cal.tension_reading_offset_n)
     if args.actuator_model == 'electromagnet':
         truth[:5] = [k + sim.negative_stiffness_n_per_m for k in truth[:5]]
     print(json.dumps({
@@ -95,6 +107,7 @@ def main() -> int:
                  'sigma': round(float(s), 4)} for n, t, v, s in
                 zip(fit.names, truth, values, sd)],
         'fit_chi2': round(fit.chi2, 3),
+        'offset': 'fitted' if fit_offset else 'held at 0 N',
         'wall_s': {'simulate': round(t_sim, 1), 'estimate_g': round(t_est, 2),
                    'fit': round(t_fit, 2)},
         'machine': {'cpus': os.cpu_count(), 'load_1min': round(os.getloadavg()[0], 1),

@@ -84,6 +84,22 @@ def measure(count: int) -> dict:
             'max_us': latencies[-1], 'lost': lost}
 
 
+def round_trip(count: int = 2000, domain: int | None = None) -> dict:
+    """One run in two fresh processes (echo and ping) on ``domain`` (default: a random
+    private one), localhost only: p50/p99/max [us] and lost.  bench_graph.py calls it to
+    give the floor of the same run."""
+    domain = random.SystemRandom().randint(101, 160) if domain is None else domain
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    echo = subprocess.Popen([sys.executable, '-c', ECHO], env=env)
+    try:
+        out = subprocess.run([sys.executable, __file__, '--child', '--count', str(count)],
+                             env=env, capture_output=True, text=True, timeout=300, check=True)
+        return json.loads(out.stdout.strip().splitlines()[-1])
+    finally:
+        echo.terminate()
+        echo.wait(timeout=10)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--runs', type=int, default=3)
@@ -93,19 +109,8 @@ def main():
     if args.child:
         print(json.dumps(measure(args.count)))
         return
-    env = dict(os.environ, ROS_DOMAIN_ID=str(random.SystemRandom().randint(101, 160)),
-               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    runs = []
-    for _ in range(args.runs):
-        echo = subprocess.Popen([sys.executable, '-c', ECHO], env=env)
-        try:
-            out = subprocess.run([sys.executable, __file__, '--child', '--count',
-                                  str(args.count)], env=env, capture_output=True, text=True,
-                                 timeout=300, check=True)
-            runs.append(json.loads(out.stdout.strip().splitlines()[-1]))
-        finally:
-            echo.terminate()
-            echo.wait(timeout=10)
+    domain = random.SystemRandom().randint(101, 160)
+    runs = [round_trip(args.count, domain) for _ in range(args.runs)]
     print(json.dumps({
         'machine': {'cpus': os.cpu_count(), 'load_avg_1min': os.getloadavg()[0]},
         'round_trip_us': {k: statistics.median(r[k] for r in runs)

@@ -58,11 +58,18 @@ def write_bag(folder, duration_s=2.0, rate_hz=200.0, chunk_every=20, **kwargs):
 
 
 def write_session_bag(folder, rate_hz=500.0, phase_s=4.0, open_amp_m=1e-3, ctrl_amp_m=2.5e-4,
-                      freq_hz=15.0):
+                      freq_hz=15.0, commands=(), command_hole_s=None, fault_at_s=None,
+                      controller_reports=(), recording_hole_s=None, tension_steps=()):
     """Two phases: open loop (force commands 0) then control (non-zero commands).
 
     Truth displacement is a sinusoid of open_amp_m then ctrl_amp_m per channel, at freq_hz;
-    stamps are the sample times, log times 1 ms later.  Returns the switch time [s].
+    stamps are the sample times, log times 1 ms later.  ``commands``: (t_s, level, name,
+    message) records on /strip/operator_commands; ``command_hole_s``: (t0, t1), no force
+    command recorded in between; ``fault_at_s``: an ERROR on /diagnostics then;
+    ``controller_reports``: (t_s, vibration on) statuses of controller channel 1 on
+    /diagnostics (K_PPF 2000 N/m); ``recording_hole_s``: (t0, t1), neither displacement
+    nor command recorded in between (a restarted recorder); ``tension_steps``: (t_s, kgf)
+    readings after the first (600 kgf at 0 s).  Returns the switch time [s].
     """
     import numpy as np
     bag = BagWriter(folder, chunk_interval_s=1e9)
@@ -75,15 +82,37 @@ def write_session_bag(folder, rate_hz=500.0, phase_s=4.0, open_amp_m=1e-3, ctrl_
     gap_names = [f'gap_{i + 1}' for i in range(5)]
     act_names = [f'actuator_{i + 1}' for i in range(5)]
     bag.write(tension, T0_NS, float64(600 * 9.80665))
+    for t_s, kgf in tension_steps:
+        bag.write(tension, T0_NS + int(t_s * 1e9), float64(kgf * 9.80665))
+    if fault_at_s is not None or controller_reports:
+        diag = bag.add_topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray',
+                             [default_qos('reliable', depth=50)])
+    if fault_at_s is not None:
+        bag.write(diag, T0_NS + int(fault_at_s * 1e9),
+                  diagnostic_error('strip_ppf_controller: channel 1', 'input timeout'))
+    for t_s, on in controller_reports:
+        bag.write(diag, T0_NS + int(t_s * 1e9), diagnostic_array(
+            0, 'strip_ppf_controller: channel 1', 'controlling',
+            {'k_ppf': '2000.0', 'vibration_control': str(on).lower()}))
+    if commands:
+        topic = bag.add_topic('/strip/operator_commands', 'diagnostic_msgs/msg/DiagnosticStatus',
+                              [default_qos('reliable', depth=20)])
+        for t_s, level, name, message in commands:
+            bag.write(topic, T0_NS + int(t_s * 1e9) + 10**6,
+                      diagnostic_status(level, name, message))
     n = int(2 * phase_s * rate_hz)
     for k in range(n):
         t = k / rate_hz
         stamp = T0_NS + int(round(t * 1e9))
+        if recording_hole_s is not None and recording_hole_s[0] <= t < recording_hole_s[1]:
+            continue
         amp = open_amp_m if t < phase_s else ctrl_amp_m
         z = amp * np.sin(2 * np.pi * freq_hz * t + np.arange(5))
         bag.write(truth, stamp + 10**6, joint_state(stamp, k, z, names=gap_names))
         u = np.zeros(5) if t < phase_s else -2000.0 * z + 0.5
-        bag.write(force, stamp + 2 * 10**6, joint_state(stamp, k, efforts=u, names=act_names))
+        if command_hole_s is None or not command_hole_s[0] <= t < command_hole_s[1]:
+            bag.write(force, stamp + 2 * 10**6, joint_state(stamp, k, efforts=u,
+                                                            names=act_names))
         if (k + 1) % 100 == 0:
             bag.flush()
     bag.close()
@@ -105,6 +134,24 @@ def parameter_event(node, name, values):
         changed_parameters=[T['rcl_interfaces/msg/Parameter'](name=name, value=value)],
         deleted_parameters=[])
     return TYPESTORE.serialize_cdr(msg, 'rcl_interfaces/msg/ParameterEvent')
+
+
+def diagnostic_status(level, name, message):
+    T = TYPESTORE.types
+    status = T['diagnostic_msgs/msg/DiagnosticStatus'](level=level, name=name, message=message,
+                                                       hardware_id='/' + name, values=[])
+    return TYPESTORE.serialize_cdr(status, 'diagnostic_msgs/msg/DiagnosticStatus')
+
+
+def diagnostic_array(level, name, message, values: dict):
+    T = TYPESTORE.types
+    stamp = T['builtin_interfaces/msg/Time'](sec=0, nanosec=0)
+    header = T['std_msgs/msg/Header'](stamp=stamp, frame_id='')
+    kvs = [T['diagnostic_msgs/msg/KeyValue'](key=k, value=v) for k, v in values.items()]
+    status = T['diagnostic_msgs/msg/DiagnosticStatus'](level=level, name=name, message=message,
+                                                       hardware_id='actuator_1', values=kvs)
+    msg = T['diagnostic_msgs/msg/DiagnosticArray'](header=header, status=[status])
+    return TYPESTORE.serialize_cdr(msg, 'diagnostic_msgs/msg/DiagnosticArray')
 
 
 def diagnostic_error(name, message):

@@ -36,6 +36,55 @@ def test_phases_and_reduction_are_found(tmp_path):
     np.testing.assert_allclose(phases[0].rms_m, 1e-3 / np.sqrt(2), rtol=0.02)
     np.testing.assert_allclose(phases[1].rms_m, 2.5e-4 / np.sqrt(2), rtol=0.02)
     assert phases[1].reduction_pct == pytest.approx(75.0, abs=1.0)
+    assert phases[1].reduction_db == pytest.approx(20 * np.log10(0.25), abs=0.1)  # -12 dB
+
+
+@pytest.mark.parametrize('fault', [False, True])
+def test_a_hole_in_the_recorded_commands_is_not_control_off_unless_a_fault_came(tmp_path,
+                                                                                fault):
+    # the recording lacks the commands of 7-10 s (a restarted recorder that heard the
+    # controller late); with an ERROR in the hole the controller may have died: off
+    write_session_bag(tmp_path / 's', phase_s=6.0, command_hole_s=(7.0, 10.0),
+                      fault_at_s=7.5 if fault else None)
+    phases = detect_phases(build_analysis(load_recording(open_bag(tmp_path / 's')), 0.5),
+                           0.5)
+    table = [(p.name, p.start_s, p.end_s) for p in phases]
+    if not fault:
+        assert [p.control for p in phases] == [False, True], table
+        assert phases[1].start_s == pytest.approx(6.0, abs=0.3)
+    else:
+        in_hole = next(p for p in phases if p.start_s <= 8.5 < p.end_s)
+        assert not in_hole.control and phases[-1].control, table
+
+
+@pytest.mark.parametrize('reported_on', [True, False])
+def test_the_controllers_statuses_decide_a_hole_at_the_end_of_the_commands(tmp_path,
+                                                                          reported_on):
+    # no command recorded after 9 s (a restarted recorder that never heard the controller
+    # again): its 1 Hz statuses say whether vibration control stayed on
+    write_session_bag(tmp_path / 's', phase_s=6.0, command_hole_s=(9.0, 12.0),
+                      controller_reports=[(t + 0.5, reported_on) for t in range(6, 12)])
+    phases = detect_phases(build_analysis(load_recording(open_bag(tmp_path / 's')), 0.5),
+                           0.5)
+    last = next(p for p in phases if p.start_s <= 11.0 < p.end_s)
+    assert last.control is reported_on, [(p.name, p.start_s, p.end_s) for p in phases]
+
+
+def test_a_phase_lost_in_a_gap_of_the_recording_is_not_recorded_not_open_loop(tmp_path):
+    # the tension steps at 6 s and again at 12 s; nothing of 5.5-11.9 s was recorded (a
+    # recorder restarting): the middle phase has no statistics and says so
+    write_session_bag(tmp_path / 's', phase_s=9.0, recording_hole_s=(5.5, 11.9),
+                      tension_steps=[(6.0, 800), (12.0, 1300)])
+    phases = detect_phases(build_analysis(load_recording(open_bag(tmp_path / 's')), 0.5),
+                           0.5)
+    table = [(p.name, p.start_s, p.end_s, p.recorded) for p in phases]
+    lost = next(p for p in phases if p.start_s <= 9.0 < p.end_s)
+    assert not lost.recorded and lost.name == 'not recorded', table
+    assert np.isnan(lost.rms_m).all() and np.isnan(lost.reduction_pct), table
+    assert all(p.recorded for p in phases if p is not lost), table
+    # the controlled phase after the gap is compared with the open loop before it only at
+    # the same tension: never with the unrecorded phase
+    assert all(p.reference != 'not recorded' for p in phases), table
 
 
 def test_cli_writes_report_plots_and_csv(tmp_path):
@@ -45,6 +94,7 @@ def test_cli_writes_report_plots_and_csv(tmp_path):
                             capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
     assert '| 2 | PPF' in result.stdout and '% (vs open loop' in result.stdout
+    assert ') = -' in result.stdout and ' dB |' in result.stdout  # the reduction in dB
     for name in ('vibration.png', 'spectrum.png', 'flatness.png', 'gains.png'):
         assert (out / name).stat().st_size > 10_000
         assert f']({name})' in (out / 'report.md').read_text()
@@ -55,6 +105,25 @@ def test_cli_writes_report_plots_and_csv(tmp_path):
     assert float(rows[-1]['tension_n']) == pytest.approx(600 * 9.80665, abs=0.01)
     with open(out / 'phases.csv') as f:
         assert len(list(csv.DictReader(f))) == 2
+
+
+def test_operator_commands_are_listed_in_the_events_done_or_refused(tmp_path):
+    off = 'set_vibration_control(false): vibration control off on channels [1, 2, 3, 4, 5]'
+    commands = [(1.0, 0, 'strip_ppf_controller: command', off),
+                (1.5, 1, 'strip_ppf_controller: command',
+                 'set_vibration_control(true) refused: channel 2: sensor faulted'),
+                (2.0, 0, 'strip_ppf_controller: command', off)]  # the same again: listed
+    write_session_bag(tmp_path / 's', phase_s=2.0, commands=commands)
+    a = build_analysis(load_recording(open_bag(tmp_path / 's')))
+    listed = [(round(t, 2), level, msg) for t, level, source, msg in a.events
+              if source == 'strip_ppf_controller: command']
+    assert listed == [(1.0, 0, commands[0][3]), (1.5, 1, commands[1][3]),
+                      (2.0, 0, commands[2][3])]
+    out = tmp_path / 'report'
+    analyze(tmp_path / 's', out)
+    report = (out / 'report.md').read_text()
+    assert '| OK | strip_ppf_controller: command | set_vibration_control(false)' in report
+    assert 'refused: channel 2: sensor faulted' in report
 
 
 def test_damaged_bag_is_analysed_with_a_warning(tmp_path):
@@ -97,3 +166,23 @@ def test_welch_spectrum_holds_the_power_of_a_sinusoid_and_skips_nan_rows():
     assert f[np.argmax(p[:, 0])] == pytest.approx(5.0, abs=df)
     np.testing.assert_allclose(p.sum(axis=0) * df, amplitude ** 2 / 2, rtol=0.01)
     assert welch_psd(x[:10], dt) == (None, None)
+
+
+def test_vibration_control_off_by_command_counts_as_control_off():
+    """A done set_vibration_control(false) turns control off for the phases until the
+    same node's done (true); a refused command and other commands change nothing."""
+    from strip_bag.analysis.phases import vibration_off
+    name = 'strip_ppf_controller: command'
+    events = [(1.0, 0, name, 'set_vibration_control(false): vibration control off'),
+              (2.0, 1, name, 'set_vibration_control(true) refused: channel 2 faulted'),
+              (2.5, 0, name, 'set_flatness_control(false): flatness control off'),
+              (3.0, 0, name, 'set_vibration_control(true): vibration control on'),
+              (3.5, 2, 'strip_sim', 'set_vibration_control(false) in a message')]
+    t = np.array([0.5, 1.5, 2.2, 2.9, 3.1, 4.0])
+    assert vibration_off(events, t).tolist() == [False, True, True, True, False, False]
+    assert not vibration_off([], t).any()
+    # per channel nodes: off while any node is off
+    two = [(1.0, 0, 'strip_ppf_controller_1: command', 'set_vibration_control(false): x'),
+           (1.0, 0, 'strip_ppf_controller_2: command', 'set_vibration_control(false): x'),
+           (2.0, 0, 'strip_ppf_controller_1: command', 'set_vibration_control(true): x')]
+    assert vibration_off(two, np.array([1.5, 2.5])).tolist() == [True, True]

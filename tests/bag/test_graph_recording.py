@@ -74,9 +74,15 @@ def test_strip_line_session_recorded_completely(tmp_path, ros_env):
     # machine; under heavy load from other test runs (load > 7 on 2 cores) one in
     # several thousand was seen, with nothing dropped by the recorder itself.
     assert len(missing) <= max(1, len(expected) // 2000), sorted(missing)[:10]
-    assert set(truth) <= set(gaps)
+    # and a gap sample can be lost as a truth sample can (the newest at the stop, or one
+    # in DDS under load)
+    assert len(set(truth) - set(gaps)) <= max(1, len(truth) // 2000), sorted(
+        set(truth) - set(gaps))[:10]
+    # every sample the plant stepped was answered; the newest may be unanswered at the stop,
+    # and an answer can be lost in DDS on its way to the recorder as a truth sample can
     answered = set(np.unique(stamps['/strip/force_command']))
-    assert len(set(gaps) - answered) <= 1  # the newest sample may be unanswered at the stop
+    unanswered = set(gaps) - answered
+    assert len(unanswered) <= 1 + max(1, len(gaps) // 2000), sorted(unanswered)[:10]
 
     with open(bag / f'{bag.name}_0.mcap', 'rb') as handle:
         reader = make_reader(handle, decoder_factories=[DecoderFactory()])

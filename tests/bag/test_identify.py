@@ -77,6 +77,13 @@ def test_identify_cli_json(session, tmp_path, capsys):
     result = json.loads(capsys.readouterr().out)
     assert result['calibration_file'] == str(tmp_path / 'calibration.yaml')
     assert len(result['fit']['values']) == 7
+    # one tension: the offset of the reading is not fitted (it is the scale there)
+    assert result['fit']['tension_reading_offset'].startswith('held at 0 N')
+    assert cli.main(['identify', str(root / 'good'), '--out', str(tmp_path / 'known'),
+                     '--tension-offset', '100']) == 0
+    cal = load_calibration(tmp_path / 'known' / 'calibration.yaml')
+    assert cal.tension_reading_offset_n == 100.0 and cal.tension_reading_offset_sigma_n == 0
+    assert 'held at 100 N (given)' in (tmp_path / 'known' / 'report.md').read_text()
 
 
 def test_a_recording_without_test_force_gets_no_calibration(session, tmp_path, capsys):

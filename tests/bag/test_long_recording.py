@@ -1,10 +1,13 @@
 """Recording for weeks without ROS: splits, retention, resume after a kill, the free-space
 reserve, the snapshot ring, split sets read as one recording."""
 
+import time
+
 import yaml
 from mcap.reader import make_reader
 from strip_bag.bagreader import iter_bag, open_bag, read_summary
-from strip_bag.bagwriter import BagWriter, DiskFull, SnapshotRing, default_qos
+from strip_bag.bagwriter import (BagWriter, DiskFull, NamedRecordings, QueuedBagWriter,
+                                 SnapshotRing, default_qos)
 from strip_bag.info import bag_info
 from strip_bag.recover import recover
 from synthetic import T0_NS, joint_state
@@ -148,6 +151,76 @@ def test_snapshot_ring_writes_the_time_around_each_trigger(tmp_path):
         'strip_bag.snapshot_triggers']
     assert 'guard tripped' in triggers and 'contact' in triggers
     assert len(ring.buffer) <= 2 * rate + 1  # memory: the last before_s only
+
+
+def test_named_recording_holds_what_came_between_start_and_stop(tmp_path):
+    bag = BagWriter(tmp_path / 'session')
+    named = NamedRecordings(tmp_path / 'session' / 'named')
+    writer = QueuedBagWriter(bag, named=named)
+    gaps = writer.add_topic('/strip/gaps', JOINT, [default_qos('best_effort')])
+    writer.add_attachment('params.yaml', b'a: 1\n')
+    # refused, nothing changed: a bad name, a stop with none open
+    for bad in ('', '..', 'a/b', 'coil 4711'):
+        with pytest.raises(ValueError, match='plain folder name'):
+            writer.start_named(bad)
+    with pytest.raises(ValueError, match='no named recording is open'):
+        writer.stop_named()
+
+    def put(k0, n):
+        for k in range(k0, k0 + n):
+            t = T0_NS + k * 1_000_000
+            writer.put(gaps, bytes(joint_state(t, k, [0.015] * 5, names=NAMES)), t)
+        while not writer.queue.empty():
+            time.sleep(0.01)
+        time.sleep(0.1)  # the writer thread has written what it took
+
+    put(0, 100)
+    folder = writer.start_named('coil_4711')
+    with pytest.raises(ValueError, match='is open'):
+        writer.start_named('another')
+    later = writer.add_topic('/strip/tension', 'std_msgs/msg/Float64',
+                             [default_qos('reliable')])  # a topic found while it is open
+    put(100, 250)
+    done, messages, _ = writer.stop_named()
+    put(350, 50)
+    assert writer.close()
+    assert done == folder == tmp_path / 'session' / 'named' / 'coil_4711'
+    assert messages == 250
+    stamps = [m.log_time for m in iter_bag(open_bag(folder))]
+    assert stamps == [T0_NS + k * 1_000_000 for k in range(100, 350)]
+    assert len(list(iter_bag(open_bag(tmp_path / 'session')))) == 400  # the session: all
+    with open(next(folder.glob('*.mcap')), 'rb') as handle:
+        summary = make_reader(handle).get_summary()
+    assert {a.name for a in summary.attachment_indexes} == {'params.yaml'}
+    assert {c.topic for c in summary.channels.values()} == {'/strip/gaps', '/strip/tension'}
+    assert later == 2
+    with pytest.raises(ValueError, match='exists already'):
+        NamedRecordings(tmp_path / 'session' / 'named').start('coil_4711', T0_NS)
+
+
+def test_a_writer_that_lags_behind_keeps_whole_chunks(tmp_path):
+    """A writer seconds behind its subscriptions (a loaded machine) closes a chunk per half
+    chunk interval of receive time, not after every second message: that (a zstd frame
+    and index state per two messages) made a lagging writer ever slower and its memory
+    grow until the split closed."""
+    writer = QueuedBagWriter(BagWriter(tmp_path / 'lag', chunk_interval_s=0.5))
+    gaps = writer.add_topic('/strip/gaps', JOINT, [default_qos('best_effort')])
+    received_0 = time.time_ns() - 60 * 10**9  # received a minute ago: the writer lags
+    seconds, rate = 4, 1000
+    started = time.monotonic()
+    for k in range(seconds * rate):
+        t = received_0 + k * 1_000_000
+        writer.put(gaps, bytes(joint_state(t, k, [0.015] * 5, names=NAMES)), t)
+    assert writer.close()
+    elapsed_s = time.monotonic() - started
+    with open(next((tmp_path / 'lag').glob('*.mcap')), 'rb') as handle:
+        summary = make_reader(handle).get_summary()
+    chunks = summary.chunk_indexes
+    assert summary.statistics.message_count == seconds * rate
+    # what a SIGKILL loses beyond the queue: at most half a chunk interval of receive time
+    assert max(c.message_end_time - c.message_start_time for c in chunks) <= 250_000_000
+    # 4 s of receive time in 0.25 s chunks, plus what the 0.5 s wall-clock rule closed
+    assert len(chunks) <= seconds / 0.25 + elapsed_s / 0.5 + 2, len(chunks)
 
 
 def test_gaps_of_earlier_sessions_survive_further_kills(tmp_path):

@@ -227,7 +227,8 @@ def test_shipped_commissioning_scenario_is_the_plan():
     path = Path(strip_line.__file__).parent / 'scenarios' / 'commissioning.yaml'
     assert yaml.safe_load(path.read_text()) == CommissioningPlan().scenario()
     scenario = load_scenario(path)
-    assert scenario.start_parameters['gain_scheduler'] == {'margin': 0.01}
+    assert scenario.start_parameters['gain_scheduler'] == {'margin': 0.01, 'tuning': 'paper',
+                                                           'tension_check.enabled': False}
     assert scenario.start_parameters['strip_ppf_controller'] == {'k_ppf': 0.0, 'k_int': 0.0}
     forces = [a.parameters['test_force.n'] for a in scenario.actions
               if 'test_force.n' in a.parameters]
@@ -236,3 +237,42 @@ def test_shipped_commissioning_scenario_is_the_plan():
     # the gain is never raised: no event sets a margin, k_ppf or k_int
     assert not any(set(a.parameters) & {'margin', 'k_ppf', 'k_int'} for a in scenario.actions)
     assert sorted({round(s.end_n) for s in scenario.segments}) == [8826, 12749]
+
+
+def test_the_tension_reading_offset_is_fitted_from_three_tensions():
+    """g at three readings of a plant whose meter reads 1.04 T + 500 N (thickness x1.03,
+    k_j extra), each entry with 0.3 % noise of known covariance: with the offset free the
+    fit recovers every parameter within 3 sigma and the offset to a few tens of N.  With
+    one tension the offset is refused (it is the scale there).  (Held at 0, such data fit
+    badly: reduced chi-square 22 and biased k_j in the simulated commissioning,
+    docs/commissioning.md.)"""
+    from strip_model.identification import GainEstimate, model_dc_gain
+    params, offset = StripParameters(), 500.0
+    rng = np.random.default_rng(7)
+    estimates = []
+    for kgf in (600.0, 900.0, 1300.0):
+        reading = READING_SCALE * kgf_to_n(kgf) + offset
+        g = model_dc_gain(params, reading, np.array(K_MISMATCH), READING_SCALE,
+                          THICKNESS_SCALE, offset)
+        sigma = 0.003 * np.abs(g) + 1e-3 * np.abs(g).max() * 0.01
+        noisy = g + rng.standard_normal(g.shape) * sigma
+        noisy = 0.5 * (noisy + noisy.T)
+        sig_sym = sigma / math.sqrt(2)
+        estimates.append(GainEstimate(
+            tension_reading_n=reading, g=noisy, sigma=sigma, g_sym=noisy, sigma_sym=sig_sym,
+            n_windows=10, chi2=np.ones(5), nonlinearity=np.zeros(5), reciprocity=0.0,
+            max_force_n=2.0, max_displacement_m=1e-4,
+            covariance=np.diag(sig_sym.ravel() ** 2)))
+    free = fit_calibration(estimates, params, 0.0, fit_offset=True)
+    assert free.names[-1] == 'tension_reading_offset_n'
+    cal, sd = free.calibration, np.sqrt(np.diag(free.covariance))
+    truth = np.array(K_MISMATCH + (READING_SCALE, THICKNESS_SCALE, offset))
+    got = np.array(cal.negative_stiffness_n_per_m + (cal.tension_reading_scale,
+                                                     cal.thickness_scale,
+                                                     cal.tension_reading_offset_n))
+    assert np.all(np.abs(got - truth) < 3 * sd), ((got - truth) / sd).round(2)
+    assert cal.tension_reading_offset_sigma_n == pytest.approx(sd[-1])
+    assert 0 < cal.tension_reading_offset_sigma_n < 60.0
+    assert free.chi2 < 2.0
+    with pytest.raises(IdentificationError, match='two tensions'):
+        fit_calibration(estimates[:1], params, 0.0, fit_offset=True)

@@ -177,3 +177,42 @@ def test_alarm_table_isa_18_2():
     tab.acknowledge(6.5)
     tab.update('ch2', D.OK, 'ok', 7.0)                   # acknowledged and cleared: gone
     assert tab.listed() == []
+
+
+def test_status_records_line_state_channels_nodes_and_alarms():
+    from strip_line import status_records as R
+
+    from strip_ros_common import status_keys as K
+    assert R.controller_channel('strip_ppf_controller: channel 3', 'actuator_3') == 3
+    assert R.controller_channel('strip_sim: plant', 'actuator_3') is None
+    assert R.controller_channel('strip_ppf_controller: channel x', 'actuator_x') is None
+    assert R.channel_state(D.ERROR, 'input timeout') == 'faulted'
+    assert R.channel_state(D.OK, 'vibration control switched off') == 'off'
+    assert R.channel_state(D.WARN, 'waiting for gap samples') == 'waiting'
+    # the operator's mode first, else the gains, else unknown
+    assert R.control_flags({K.Controller.VIBRATION_CONTROL: 'False',
+                            K.Controller.K_PPF: '2000', K.Controller.K_INT: '0'}) == (
+        False, False)
+    assert R.control_flags({K.Controller.K_PPF: '2000'}) == (True, None)
+    st = LineStatus(LineStatusSettings(window_s=0.4))
+    agg, alarms = D.Aggregator(stale_after_s=2.0), D.AlarmTable()
+    assert R.line_state(st.snapshot(0.0), agg) == 'starting'
+    _feed(st, {c: 1e-5 for c in range(1, 6)}, 0.0, 1.0, received=1.0)
+    agg.update('strip_sim: plant', D.OK, 'running', 'strip_sim', {}, 1.0)
+    agg.update('strip_ppf_controller: channel 2', D.ERROR, 'input timeout', 'actuator_2', {},
+               1.0)
+    agg.refresh(1.0)
+    R.update_alarms(agg, alarms, 1.0)
+    records = R.line_records(st.snapshot(1.0), agg, alarms, 1.0)
+    by_name = {r.name: r for r in records}
+    line = by_name[K.LINE]
+    assert line.values[K.LINE_STATE] == 'fault' and line.level == D.ERROR
+    assert [K.channel_status_name(c) in by_name for c in range(1, 6)] == [True] * 5
+    assert by_name[K.node_status_name('strip_ppf_controller')].level == D.ERROR
+    assert by_name[K.node_status_name('strip_sim')].message == 'OK'
+    alarm = by_name[K.alarm_status_name('strip_ppf_controller: channel 2')]
+    assert alarm.values[K.ALARM_ACTIVE] == 'true' and alarm.values[K.ALARM_ACKNOWLEDGED] == 'false'
+    assert all(isinstance(v, str) for r in records for v in r.values.values())
+    groups, top = R.aggregate_records(agg)
+    assert top.level == D.ERROR and top.message == 'Error'
+    assert {r.name: r.level for r in groups}['/strip_line/controllers'] == D.ERROR

@@ -11,8 +11,9 @@ from strip_model.control import ChannelController, ChannelSettings
 from strip_model.controller_schema import CONTROLLER_SCHEMA
 from strip_model.health import ERROR, OK, WARN
 from strip_model.plant_schema import PLANT_SCHEMA
-from strip_model.plant_supervision import (LoopCoordinator, late_loops_problem,
-                                           parse_command, plant_config, plant_health)
+from strip_model.plant_supervision import (LoopCoordinator, TensionMeter, late_loops_problem,
+                                           parse_command, plant_config, plant_health,
+                                           recording_missing)
 from strip_model.guard import GuardSettings
 from strip_model.schedule import GainSchedule, ScheduleSettings, StabilityLimits
 from strip_model.schedule_supervision import (GainPush, GuardedSchedule, LinkState,
@@ -76,9 +77,32 @@ def test_controller_input_timeout_faults_and_restarts_from_zero_in_real_time():
     assert ch.level_now() == ERROR and ch.message(ERROR).startswith('input timeout')
     assert sup.events[-1] == ('error', 'channels [1, 2]: input timeout: no good gap sample '
                               'for more than 0.1 s; output zero')
+    # good data again: the fault is latched (output zero) until the operator's reset
     a = sup.answer(300 * MS, [NOMINAL - 0.002] * 2, 300 * MS, 0.3)
-    assert a.recovered and not ch.faulted and '(from zero states)' in sup.events[-1][1]
+    assert a.efforts == [0.0, 0.0] and not a.recovered and ch.faulted and ch.latched
+    assert sup.events[-1][0] == 'warning' and 'latched' in sup.events[-1][1]
+    assert ch.level_now() == ERROR and 'reset_faults to resume' in ch.message(ERROR)
+    assert sup.expire(0.35) is None  # alive again: not faulted a second time
+    a = sup.answer(301 * MS, [NOMINAL - 0.002] * 2, 301 * MS, 0.301)
+    assert a.efforts == [0.0, 0.0]
+    result = sup.reset_faults()
+    assert result.success and result.changed and 'channels [1, 2] reset' in result.message
+    assert not ch.faulted and not ch.latched
+    a = sup.answer(302 * MS, [NOMINAL - 0.002] * 2, 302 * MS, 0.302)
     # from zero states: the first step of a fresh controller
+    fresh = ChannelController(ChannelSettings(k_int=5000.0))
+    assert a.efforts[0] == pytest.approx(fresh.step(0.002, 1e-3))
+    assert sup.expire(0.35) is None
+
+
+def test_controller_without_latch_restarts_by_itself():
+    sup = supervisor(input_timeout_s=0.1, k_int=5000.0, latch_faults=False)
+    for k in range(1, 50):
+        sup.answer(k * MS, [NOMINAL - 0.002] * 2, k * MS, k * 1e-3)
+    assert sup.expire(0.2).numbers == [1, 2]
+    a = sup.answer(300 * MS, [NOMINAL - 0.002] * 2, 300 * MS, 0.3)
+    assert a.recovered and not sup.channels[0].faulted
+    assert '(from zero states)' in sup.events[-1][1]
     fresh = ChannelController(ChannelSettings(k_int=5000.0))
     assert a.efforts[0] == pytest.approx(fresh.step(0.002, 1e-3))
 
@@ -94,12 +118,97 @@ def test_controller_under_sim_time_keeps_states_across_a_wall_pause():
     sup.answer(50 * MS, [NOMINAL - 0.002] * 2, 50 * MS, 10.0)
     assert 'states kept' in sup.events[-1][1]
     assert abs(sup.channels[0].controller.integrator_n) > abs(held)  # went on integrating
-    # a simulated gap longer than the timeout restarts from zero
+    # a simulated gap longer than the timeout (samples lost, not a paused plant) latches
     for ch in sup.channels:
         ch.last_good_wall = 0.0
     sup.expire(20.0)
-    sup.answer(200 * MS, [NOMINAL - 0.002] * 2, 200 * MS, 20.0)
-    assert '(from zero states)' in sup.events[-1][1]
+    a = sup.answer(200 * MS, [NOMINAL - 0.002] * 2, 200 * MS, 20.0)
+    assert a.efforts == [0.0, 0.0] and all(ch.latched for ch in sup.channels)
+    assert sup.reset_faults().success
+    assert sup.answer(201 * MS, [NOMINAL - 0.002] * 2, 201 * MS, 20.0).efforts[0] != 0.0
+
+
+def test_controller_under_sim_time_latches_a_sensor_fault_however_short_in_sim_time():
+    """Lockstep on a loaded machine: 1 s of wall time can be 0.3 s of line time; a sensor
+    that sent rejected readings until the wall-clock timeout is a fault, not a pause."""
+    sup = supervisor(sim_time=True, input_timeout_s=1.0, k_int=5000.0)
+    for k in range(1, 50):
+        sup.answer(k * MS, [NOMINAL - 0.002] * 2, k * MS, 0.0)
+    for k in range(50, 350):  # channel 2 reads NaN for 0.3 s of line time
+        sup.answer(k * MS, [NOMINAL - 0.002, math.nan], k * MS, 1.4)
+    fault = sup.expire(1.5)
+    assert fault.numbers == [2]
+    ch2 = sup.channels[1]
+    refused = sup.reset_faults()  # the data is still bad: nothing reset
+    assert not refused.success and 'channel 2: gap data still bad' in refused.message
+    assert ch2.faulted and not ch2.latched
+    a = sup.answer(350 * MS, [NOMINAL - 0.002] * 2, 350 * MS, 1.5)
+    assert a.efforts[1] == 0.0 and ch2.latched and a.efforts[0] != 0.0
+    # the other channel went on controlling all along; the reset brings channel 2 back
+    assert sup.reset_faults().success
+    assert sup.answer(351 * MS, [NOMINAL - 0.002] * 2, 351 * MS, 1.5).efforts[1] != 0.0
+
+
+def _run(sup, k0, k1, gap_m, wall=0.0):
+    out = []
+    for k in range(k0, k1):
+        w = gap_m(k) if callable(gap_m) else gap_m
+        out.append(sup.answer(k * MS, [w] * len(sup.channels), k * MS, wall).efforts)
+    return np.array(out)
+
+
+def test_vibration_control_off_removes_the_ppf_force_within_the_transfer_time():
+    """Issue 11: off removes the PPF part within 100 ms of line time; with flatness off
+    too the force is zero; on brings it back bumplessly."""
+    sup = supervisor(n=1, k_int=5000.0, mode_transfer_time_s=0.05)
+    sup.channels[0].controller.configure(k_ppf=2000.0)
+    ch = sup.channels[0].controller
+
+    def gap(k):
+        return NOMINAL - 0.001 - 0.0005 * math.sin(2 * math.pi * 5.0 * k * 1e-3)
+    _run(sup, 1, 2000, gap)
+    before = ch.ppf_force_n
+    assert abs(before) > 0.1
+    result = sup.set_vibration_control(False)
+    assert result.success and result.changed and 'vibration control off' in result.message
+    forces = _run(sup, 2000, 2100, gap)
+    assert ch.ppf_force_n == 0.0 and ch.ppf_weight == 0.0  # gone within 50 ms (< 100 ms)
+    steps = np.abs(np.diff(forces[:, 0]))
+    assert steps.max() < 0.2 * abs(before) + 0.05  # a ramp, no step
+    assert not sup.set_vibration_control(False).changed  # already off: accepted, no-op
+    assert sup.set_flatness_control(False).success
+    forces = _run(sup, 2100, 2200, gap)
+    assert forces[-1, 0] == 0.0 and ch.integrator_n == 0.0
+    assert sup.channels[0].mode_text().startswith('control off')
+    # on again: the PPF force comes back at the filter's present value, as a ramp
+    assert sup.set_vibration_control(True).changed
+    forces = _run(sup, 2200, 2300, gap)
+    assert abs(forces[0, 0]) < 0.05 * 2000.0 * 0.0015  # starts from zero force
+    assert np.abs(np.diff(forces[:, 0])).max() < 0.1
+    assert ch.ppf_weight == 1.0
+    assert abs(forces[-1, 0] - ch.ppf_force_n - ch.integrator_n) < 1e-9  # all of it again
+    assert sup.set_flatness_control(True).success and ch.flatness_on
+    assert sup.channels[0].mode_text() == 'controlling'
+
+
+def test_enabling_a_channel_whose_sensor_is_faulted_is_refused_and_changes_nothing():
+    sup = supervisor(input_timeout_s=0.1)
+    _run(sup, 1, 50, NOMINAL - 0.001, wall=0.0)
+    assert sup.set_vibration_control(False).success
+    for k in range(50, 100):
+        sup.answer(k * MS, [NOMINAL - 0.001, math.nan], k * MS, 0.15)
+    assert sup.expire(0.2).numbers == [2]
+    refused = sup.set_vibration_control(True)
+    assert not refused.success and not refused.changed
+    assert 'channel 2: sensor faulted' in refused.message and 'reset_faults' in refused.message
+    assert not any(ch.controller.vibration_on for ch in sup.channels)  # nothing changed
+    assert sup.set_flatness_control(False).success  # switching off is always allowed
+    assert not sup.set_flatness_control(True).success
+    assert sup.reset_faults().success is False  # data still bad
+    sup.answer(100 * MS, [NOMINAL - 0.001] * 2, 100 * MS, 0.2)
+    assert sup.reset_faults().success
+    assert sup.set_vibration_control(True).success and sup.set_flatness_control(True).success
+    assert sup.reset_faults().message.startswith('no latched fault')
 
 
 def test_controller_levels_before_data_and_when_saturated():
@@ -148,6 +257,28 @@ def test_lockstep_waits_resends_declares_dead_and_revives():
     assert loop.period().samples == 0 and math.isnan(loop.period().closed_pct)
 
 
+def test_recording_gate_needs_every_publisher_matched_and_heard_where_asked():
+    need = {'/gaps': (1, True), '/cmd': (2, True), '/truth': (1, False)}
+    assert recording_missing(None, need) == ['(no recorder status yet)']
+    assert recording_missing({}, need) == ['/gaps', '/cmd', '/truth']
+    # matched but silent: a best-effort writer may not send to the reader yet
+    assert recording_missing({'/gaps': (1, False), '/cmd': (2, True), '/truth': (1, False)},
+                             need) == ['/gaps']
+    # one of two controllers matched
+    assert recording_missing({'/gaps': (1, True), '/cmd': (1, True), '/truth': (1, False)},
+                             need) == ['/cmd']
+    assert recording_missing({'/gaps': (1, True), '/cmd': (3, True), '/truth': (1, True),
+                              '/other': (0, False)}, need) == []
+
+
+def test_recorder_streams_parsed_from_its_status_values():
+    from strip_ros_common.status_keys import Recorder, recorder_streams
+    values = {Recorder.PUBLISHERS_PREFIX + '/a': '2', Recorder.HEARD_PREFIX + '/a': 'true',
+              Recorder.PUBLISHERS_PREFIX + '/b': '1', Recorder.PUBLISHERS_PREFIX + '/c': 'x',
+              'received': '10'}
+    assert recorder_streams(values) == {'/a': (2, True), '/b': (1, False)}
+
+
 def test_plant_health_levels_worst_first():
     assert plant_health('channel 2 touched the +z magnet', {1}, [3], True, 'x', 'y') == \
         (ERROR, 'contact fault: channel 2 touched the +z magnet')
@@ -176,6 +307,21 @@ def test_late_loops_only_in_real_time_below_the_share():
     assert late_loops_problem('lockstep', stats, True, 99.0) == ''
     assert late_loops_problem('realtime', stats, True, 40.0) == ''
     assert late_loops_problem('realtime', stats, False, 99.0) == ''  # nobody answered yet
+
+
+def test_tension_meter_publishes_first_on_change_and_every_period():
+    meter = TensionMeter(period_ns=1000 * MS)
+    assert meter.due(5884.0, 0)  # the first sample
+    assert not any(meter.due(5884.0, k * MS) for k in range(1, 1000))
+    assert meter.due(5884.0, 1000 * MS)  # a period later, unchanged
+    assert meter.due(7845.3, 1001 * MS)  # a change at once
+    assert not meter.due(math.nan, 1002 * MS) and meter.sent == (7845.3, 1001 * MS)
+    plc = TensionMeter(period_ns=0)  # on a change only
+    assert [plc.due(v, k * MS) for k, v in enumerate([1.0, 1.0, 1.0, 2.0, 2.0, 1.0])] == [
+        True, False, False, True, False, True]
+    assert not plc.due(1.0, 10 ** 12) and plc.published == 3
+    with pytest.raises(ValueError, match='period'):
+        TensionMeter(-1)
 
 
 def test_plant_config_from_the_schema_defaults():
@@ -209,12 +355,20 @@ def test_gain_push_cuts_at_once_paces_rises_and_resyncs():
     assert not push.due(link, 1600.0, now=1.0, falling=False)  # acknowledged, same gain
     assert push.due(link, 1600.0, now=2.2, falling=False)  # resync
     push.sent(link, 1600.0, 2.2)
-    assert not push.overdue(link, 5.0) and push.overdue(link, 5.3)
+    push.replied(link, 1600.0, True)
+    # a rise right after a resync goes at once: only new gains pace the next one
+    assert push.due(link, 1700.0, now=2.21, falling=False)
+    push.sent(link, 1700.0, 2.21)
+    push.replied(link, 1700.0, True)
+    assert not push.due(link, 1800.0, now=2.25, falling=False)
+    assert push.due(link, 1800.0, now=2.31, falling=False)
+    push.sent(link, 1700.0, 4.3)  # a resync
+    assert not push.overdue(link, 7.0) and push.overdue(link, 7.4)
     assert link.pending is None and 'no reply to set k_ppf within 3 s' in link.last_error
     assert not push.available(link, ready=False) and 'not available' in link.last_error
     assert push.available(link, ready=True) and link.last_error == ''  # there again
     error = push.replied(link, 9.0, False, 'k_ppf out of range')
-    assert error == '/c rejected k_ppf=9.0: k_ppf out of range' and link.acked == 1600.0
+    assert error == '/c rejected k_ppf=9.0: k_ppf out of range' and link.acked == 1700.0
 
 
 @pytest.fixture(scope='module')
@@ -262,3 +416,17 @@ def test_scheduler_settings_from_values():
     assert 'magnet_negative_stiffness_n_per_m' in settings_problem(held)
     assert settings_problem(values) == ''
     assert np.isfinite(schedule_settings(values).margin)
+
+
+def test_stability_limits_report_only_what_was_computed(limits):
+    """StabilityLimits.cached: the scheduler applies a cached limit at once, without the
+    worker thread; anything else is a miss."""
+    from strip_model.params import StripParameters
+    params = StripParameters()
+    tension = 9876.0
+    assert limits.cached(params, tension) is None
+    lim = limits.limit(params, tension)
+    assert limits.cached(params, tension + 3.0) is lim  # the same 10 N grid point
+    assert limits.cached(params, tension + 10.0) is None
+    assert limits.quick(params)  # its model is built
+    assert not limits.quick(StripParameters(thickness_m=0.9e-3))

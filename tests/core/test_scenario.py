@@ -50,6 +50,44 @@ def test_parameter_actions_and_logs_are_due_once():
     assert sc.logs_between(0.0, 5.0) == [(5.0, 'flatness off')]
 
 
+def test_command_events_call_operator_services_in_order():
+    sc = parse_scenario({'duration_s': 10, 'events': [
+        {'at_s': 2.0, 'command': {'controllers': {'set_vibration_control': False,
+                                                  'set_flatness_control': False}},
+         'log': 'control off'},
+        {'at_s': 4.0, 'command': {'controllers': ['reset_faults'],
+                                  'scheduler': {'reset_guard': None}}},
+        {'at_s': 6.0, 'command': {'/strip_ppf_controller_3': {'set_vibration_control': True}}}]})
+    first = sc.commands_between(-1.0, 2.0)
+    assert [(c.target, c.call, c.service_type) for c in first] == [
+        ('controllers', 'set_vibration_control(false)', 'SetBool'),
+        ('controllers', 'set_flatness_control(false)', 'SetBool')]
+    assert [(c.target, c.name, c.value) for c in sc.commands_between(2.0, 4.0)] == [
+        ('controllers', 'reset_faults', None), ('scheduler', 'reset_guard', None)]
+    assert sc.commands_between(4.0, 10.0)[0].call == 'set_vibration_control(true)'
+    assert sc.actions == () and sc.logs == ((2.0, 'control off'),)
+
+
+@pytest.mark.parametrize('data, match', [
+    ({'duration_s': 5, 'events': [{'at_s': 1, 'command': {'pump': ['reset_faults']}}]},
+     'command target'),
+    ({'duration_s': 5, 'events': [{'at_s': 1, 'command': {'controllers': ['explode']}}]},
+     "unknown command 'explode'"),
+    ({'duration_s': 5, 'events': [{'at_s': 1, 'command': {
+        'controllers': {'set_vibration_control': 'off'}}}]}, 'needs true or false'),
+    ({'duration_s': 5, 'events': [{'at_s': 1, 'command': {
+        'controllers': {'reset_faults': True}}}]}, 'is a Trigger'),
+    ({'duration_s': 5, 'events': [{'at_s': 1, 'command': {'controllers': []}}]},
+     'must be a list of Trigger'),
+    ({'duration_s': 5, 'events': [{'at_s': 1, 'command': 'off'}]}, 'map targets'),
+    ({'duration_s': 'five'}, 'duration_s must be a number'),
+    ({'duration_s': 5, 'events': [{'at_s': 1, 'tension_kgf': True}]}, 'must be a number'),
+])
+def test_bad_command_events_name_the_event_and_field(data, match):
+    with pytest.raises(ScenarioError, match=match):
+        parse_scenario(data, 'test.yaml')
+
+
 @pytest.mark.parametrize('data, match', [
     ({'events': []}, 'duration_s is required'),
     ({'duration_s': -1}, 'duration_s'),
@@ -77,7 +115,13 @@ def test_scenario_files(tmp_path):
     kgf = sorted({round(s.end_n / KGF) for s in sc.segments})
     assert kgf == [600, 800, 1300]
     targets = {a.target for a in sc.actions}
-    assert {'plant', 'controllers', 'scheduler'} <= targets
+    assert 'plant' in targets
+    # control off and on by the operator's commands (no longer the scheduler's margin)
+    calls = [(c.at_s, c.target, c.call) for c in sc.commands]
+    off = [t for t, target, call in calls if call == 'set_vibration_control(false)']
+    on = [t for t, target, call in calls if call == 'set_vibration_control(true)']
+    assert off and on and off[0] < on[0]
+    assert not any('margin' in a.parameters for a in sc.actions)
     bad = tmp_path / 'bad.yaml'
     bad.write_text('duration_s: [1, 2\n')
     with pytest.raises(ScenarioError, match='not valid YAML'):
@@ -259,8 +303,15 @@ def test_realtime_scheduling_prefixes(monkeypatch, capsys):
     assert set(prefixes) == {'strip_sim', 'strip_ppf_controller'}
     monkeypatch.setattr(cli.subprocess, 'run', permitted(1))
     capsys.readouterr()
+    monkeypatch.setattr(cli.resource, 'getrlimit', lambda which: (0, 0))
     assert cli._fifo_prefixes(50) == {}
-    assert 'not permitted' in capsys.readouterr().out
+    out = capsys.readouterr().out  # the limit the user has and how to raise it
+    assert 'not permitted' in out and 'rtprio limit of at least 50, here 0' in out, out
+    assert 'docs/deploy.md "Real time without root"' in out, out
+    monkeypatch.setattr(cli.resource, 'getrlimit',
+                        lambda which: (cli.resource.RLIM_INFINITY,) * 2)
+    assert cli._fifo_prefixes(50) == {}
+    assert 'here unlimited' in capsys.readouterr().out
     assert cli._fifo_prefixes(0) == {}
     assert load_config(None)['line']['fifo_priority'] == 50
 
@@ -277,3 +328,51 @@ def test_start_parameters_are_merged_over_the_config():
         with_start_parameters(load_config(), {'bogus': {'a': 1}}, 'sc.yaml')
     with pytest.raises(ScenarioError, match='parameters must map'):
         parse_scenario({'duration_s': 5, 'parameters': {'strip_sim': 3}})
+
+
+def test_a_tension_reading_fault_is_a_plant_parameter_and_null_ends_it():
+    from strip_line.scenario import READING_PARAMETER
+    sc = parse_scenario({'duration_s': 30, 'initial_tension_kgf': 600, 'events': [
+        {'at_s': 5.0, 'tension_reading_kgf': 1300, 'log': 'meter fault'},
+        {'at_s': 15.0, 'tension_reading_kgf': None},
+        {'at_s': 20.0, 'tension_reading_n': 7000.0, 'tension_kgf': 800}]})
+    assert [(a.at_s, a.target, a.parameters) for a in sc.actions] == [
+        (5.0, 'plant', {READING_PARAMETER: pytest.approx(1300 * KGF)}),
+        (15.0, 'plant', {READING_PARAMETER: 0.0}),
+        (20.0, 'plant', {READING_PARAMETER: 7000.0})]
+    assert sc.tension_at(10.0) == pytest.approx(600 * KGF)  # the true tension is unchanged
+    assert sc.tension_at(21.0) == pytest.approx(800 * KGF)
+
+
+@pytest.mark.parametrize('event, match', [
+    ({'at_s': 1, 'tension_reading_kgf': -5}, 'tension_reading_kgf'),
+    ({'at_s': 1, 'tension_reading_kgf': 'high'}, 'tension_reading_kgf'),
+    ({'at_s': 1, 'tension_reading_kgf': 900, 'tension_reading_n': 9000}, 'not both'),
+])
+def test_bad_tension_reading_events_are_refused(event, match):
+    with pytest.raises(ScenarioError, match=match):
+        parse_scenario({'duration_s': 5, 'events': [event]})
+
+
+def test_command_queue_sends_one_at_a_time_per_node_and_counts_refusals():
+    from strip_model.scenario import CommandAction, CommandQueue
+    off = CommandAction(36.0, 'controllers', 'set_vibration_control', False)
+    flat = CommandAction(36.0, 'controllers', 'set_flatness_control', False)
+    guard = CommandAction(36.0, 'scheduler', 'reset_guard')
+    q = CommandQueue(timeout_s=10.0)
+    for cmd, node in ((off, '/c1'), (flat, '/c1'), (off, '/c2'), (guard, '/gs')):
+        q.add(cmd, node, now_s=0.0)
+    send, errors = q.due(1.0, lambda node, cmd: node != '/gs')
+    assert send == [('/c1', off), ('/c2', off)] and errors == []
+    assert q.due(2.0, lambda node, cmd: True) == ([('/gs', guard)], [])  # c1, c2 busy
+    assert q.answered('/c1', True, 'vibration control off') == \
+        't=36 s: /c1 set_vibration_control(false): vibration control off'
+    assert q.due(3.0, lambda node, cmd: True) == ([('/c1', flat)], [])  # the next, in order
+    assert 'refused set_flatness_control(false): no' in q.answered('/c1', False, 'no')
+    q.answered('/c2', True, 'ok')
+    q.answered('/gs', True, 'guard was not tripped')
+    assert not q and q.rejected == 1
+    q.add(guard, '/missing', now_s=0.0)
+    assert q.due(5.0, lambda node, cmd: False) == ([], [])
+    send, errors = q.due(11.0, lambda node, cmd: False)
+    assert send == [] and 'not reachable' in errors[0] and q.rejected == 2 and not q

@@ -300,6 +300,30 @@ def test_guard_drift_detector_on_synthetic_signals():
         assert all(guard.update([x, 0, 0, 0, 0], tk) is None for tk, x in zip(t, signal))
 
 
+def test_guard_ignores_a_step_arriving_from_the_noise_level():
+    """A crossbow appearing under the tone rejection (tests/core/test_guard_transients.py):
+    the low-passed gaps are at the noise level (window peaks under 1 um, here rising x1.25
+    per window as two noise windows in a row may) when a step response to 0.7 mm arrives
+    and the flatness loop removes it (1.4 s).  The windows grow x1.25, x1.25, x300, x1.6:
+    each >= 1.1 and the last above the first, which the old rules took for an exponential
+    (a trip at 15 of the 20 window phases); its growth fell off after the step.  An
+    exponential emerging from the same noise still trips."""
+    t = np.arange(0, 5.0, DT)
+    noise = 0.6e-6 * 1.25 ** (t / 0.2)
+    after = (t - 2.0).clip(0)
+    step = np.where(t >= 2.0, 0.8e-3 * (1 - np.exp(-after / 0.12)) * np.exp(-after / 1.4), 0.0)
+    emerging = noise + np.where(t >= 2.0, 2e-6 * np.exp(3.0 * after), 0.0)
+    assert step.max() > GuardSettings().floor_m
+    for offset in range(0, 200, 10):
+        guard = InstabilityGuard()
+        assert all(guard.update([x, 0, 0, 0, 0], tk) is None
+                   for tk, x in zip(t[offset:], (noise + step)[offset:])), (offset, guard.trip)
+        guard = InstabilityGuard()
+        trip = guard.update_block(np.c_[emerging, np.zeros((t.size, 4))][offset:], t[offset:])
+        assert trip is not None and 'low-frequency displacement grew' in trip.reason, offset
+        assert emerging[int(round(trip.time_s / DT))] < 1.6e-3  # 0.8-1.5 mm, old and new
+
+
 def test_guard_restarts_windows_when_time_jumps_back():
     guard = InstabilityGuard()
     for k in range(2000):

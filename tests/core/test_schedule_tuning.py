@@ -77,3 +77,52 @@ def test_cached_answers_at_once_and_refuses_no_stable_gain(tunings):
                           'broadband') is not None
     with pytest.raises(ValueError, match='no stable gain'):
         tunings.compute(schedule.params, d.tension_used_n, -5.0, 0.8, 'broadband')
+
+
+def test_tuning_plan_sends_the_tuning_with_the_gain_and_paper_puts_the_paper_back(tunings):
+    """schedule_supervision.TuningPlan + GainPush: what the scheduler node does, without
+    ROS.  A new tuning goes to a controller with the gain in one request (at once, not
+    waiting for a resync); its tables carry every channel's path; a tuning computed for a
+    limit no longer in use is ignored; paper restores 5 Hz / 0.7 / tone off / default
+    path; a controller whose service went away gets the tuning again."""
+    from strip_model.controller_schema import CONTROLLER_SCHEMA
+    from strip_model.schedule_supervision import GainPush, LinkState, TuningPlan
+    schedule = GainSchedule(ScheduleSettings(tension_min_n=T600, rise_hold_s=0.0,
+                                             rise_deadband_n=0.0))
+    plan = TuningPlan(schedule, tunings)
+    push, link = GainPush(0.1, 2.0), LinkState('/c')
+    assert plan.parameters() is None  # nothing to send before the first tuning
+    args = plan.wanted()
+    assert args[1] == schedule.limit.tension_n and args[-1] == 'broadband'
+    result = tunings.compute(*args)
+    schedule.update_tension(T1300, 0.0)  # the limit moved on meanwhile: stale
+    assert plan.apply(args, result) == '' and schedule.tuning is None
+    args = plan.wanted()
+    assert 'broadband tuning' in plan.apply(args, tunings.compute(*args))
+    assert plan.wanted() is None  # in force
+    wanted = plan.parameters()
+    assert wanted['tone.enabled'] is True
+    n = len(wanted['tone.path_freqs_hz'])
+    assert n > 50 and len(wanted['tone.path_gain_m_per_n']) == 5 * n
+    CONTROLLER_SCHEMA.validate(wanted)  # the controller accepts it
+    k = schedule.k_applied
+    push.sent(link, k, 0.0)
+    push.replied(link, k, True)
+    tuning = link.tuning_to_send(wanted)
+    assert tuning == wanted and push.due(link, k, 0.01, falling=False, tuning=tuning)
+    push.sent(link, k, 0.01, tuning)
+    assert not push.due(link, k, 0.02, falling=False, tuning=tuning)  # one in flight
+    push.replied(link, k, True)
+    assert link.tuning_to_send(plan.parameters()) is None
+    plan.tone_rejection = False
+    assert plan.parameters()['tone.enabled'] is False
+    push.available(link, ready=False)
+    assert link.tuning_to_send(plan.parameters()) is not None  # restarted: send again
+    schedule.set_settings(schedule.settings.with_(tuning='paper'))
+    paper = plan.parameters()
+    defaults = CONTROLLER_SCHEMA.defaults()
+    assert (paper['filter_frequency_hz'], paper['filter_damping'], paper['tone.enabled']) == \
+        (5.0, 0.7, False)
+    assert paper['tone.path_gain_m_per_n'] == defaults['tone.path_gain_m_per_n']
+    assert plan.wanted() is None and schedule.tuning is None
+    assert schedule.k_target == pytest.approx(0.8 * schedule.k_crit_true)

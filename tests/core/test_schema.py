@@ -73,7 +73,8 @@ def test_schema_validates_a_set_with_rules_and_names_the_nearest_parameter():
 def test_node_schemas_defaults_valid_and_documented(schema):
     assert schema.validate({}) == schema.defaults()
     suffix_units = {'_n_per_m': 'N/m', '_n_per_m_s': 'N/m/s', '_m': 'm', '_s': 's',
-                    '_n': 'N', '_hz': 'Hz', '_a': 'A', '_pct': '%', '_rad': 'rad'}
+                    '_n': 'N', '_hz': 'Hz', '_a': 'A', '_pct': '%', '_rad': 'rad',
+                    '_per_s': '1/s', '_m_per_n': 'm/N', '_m_s': 'm/s'}
     for p in schema:
         assert p.description, p.name
         if p.item_type in ('int', 'float'):
@@ -154,7 +155,7 @@ def test_docs_tables_are_generated_from_the_schemas():
 
 
 def test_schema_docs_check_exits_nonzero_on_a_stale_table(tmp_path):
-    for name in ('plant.md', 'controller.md', 'scheduler.md'):
+    for name in ('plant.md', 'controller.md', 'scheduler.md', 'status.md'):
         text = (REPO / 'docs' / name).read_text()
         if name == 'controller.md':
             text = text.replace('[0, 50000] N/m', '[0, 1e6] N/m')
@@ -162,7 +163,7 @@ def test_schema_docs_check_exits_nonzero_on_a_stale_table(tmp_path):
     run = subprocess.run([sys.executable, '-m', 'strip_model.schema_docs', '--check',
                           str(tmp_path)], capture_output=True, text=True)
     assert run.returncode == 1 and 'controller.md' in run.stderr
-    assert 'plant.md' not in run.stderr
+    assert 'plant.md' not in run.stderr and 'status.md' not in run.stderr
     fix = subprocess.run([sys.executable, '-m', 'strip_model.schema_docs', str(tmp_path)],
                          capture_output=True, text=True)
     assert fix.returncode == 0 and 'updated' in fix.stdout
@@ -246,3 +247,19 @@ def test_monitor_reads_the_keys_the_nodes_publish():
     assert mon.k_crit_scheduler == 2499.7
     assert mon.k_ppf == {'strip_ppf_controller: channel 1': 1999.8}
     assert list(mon.faults) == ['strip_ppf_controller: channel 1']
+
+
+def test_strip_status_parameters_are_checked_by_the_launcher(tmp_path):
+    """Issue 9: strip_status has a schema, so a line configuration's misspelt or bad
+    strip_status parameter is refused before anything starts."""
+    bad = tmp_path / 'line.yaml'
+    bad.write_text('parameters:\n  strip_status: {window: 2.0}\n')
+    from strip_line.config import ConfigError, load_config
+    with pytest.raises(ConfigError, match="did you mean 'window_s'"):
+        load_config(bad)
+    bad.write_text('parameters:\n  strip_status: {publish_period_s: 0.0}\n')
+    with pytest.raises(ConfigError, match='publish_period_s'):
+        load_config(bad)
+    good = tmp_path / 'good.yaml'
+    good.write_text('parameters:\n  strip_status: {window_s: 2.0}\n')
+    assert load_config(good)['parameters']['strip_status']['window_s'] == 2.0

@@ -231,3 +231,23 @@ def test_the_tension_reading_is_separate_from_the_true_tension(quiet):
         with pytest.raises(ValueError, match='tension_reading'):
             sim.update_settings(**bad)
     sim.update_settings(tension_reading_scale=1.0, tension_reading_offset_n=0.0)
+
+
+def test_a_mismatch_that_buckles_the_strip_has_no_true_limit(sim):
+    from strip_model.stability import NoStableGain, k_crit_true
+    g = sim.reduced.dc_gain(T600)[:, :5]
+    mild = (0.0, 200.0, 0.0, 0.0, 600.0)
+    plant = StripSimulation(PlantConfig(mismatch_negative_stiffness_n_per_m=mild),
+                            reduced=sim.reduced)
+    k_ideal, k_true, reason = plant.stability_limits(T600)
+    assert reason == '' and k_true == pytest.approx(k_crit_true(g, mild), rel=1e-12)
+    assert k_ideal - 600.0 < k_true < k_ideal - 200.0 * 0.5
+    # 4 kN/m on the three inner actuators buckles the strip (the old true limit,
+    # k_crit_equal of the modified g, said 2353 N/m: almost the ideal strip's)
+    buckled = (0.0, 4000.0, 4000.0, 4000.0, 0.0)
+    plant = StripSimulation(PlantConfig(mismatch_negative_stiffness_n_per_m=buckled),
+                            reduced=sim.reduced)
+    k_ideal, k_true, reason = plant.stability_limits(T600)
+    assert math.isnan(k_true) and 'statically unstable' in reason and k_ideal > 2000.0
+    with pytest.raises(NoStableGain):
+        plant.k_crit(T600)

@@ -1,5 +1,7 @@
 """DC gain matrix (eq. 48, 62) and the PPF stability limit (eqs. 49-50, Table 3)."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -109,3 +111,39 @@ def test_negative_stiffness_limit_and_no_stable_gain():
             assert np.linalg.eigvalsh(dc_gain(model, t, extra_stiffness_n_per_m=-k)).min() < 0
     with pytest.raises(ValueError):
         k_crit_with_negative_stiffness(ideal, -1.0)
+
+
+def test_per_actuator_negative_stiffness_limit_and_static_instability():
+    """k_crit_true with a different k at each actuator (a plant mismatch): the limit is
+    that of the FE strip with those springs at the actuators, and at a stiffness that
+    buckles the strip there is no stable gain (k_crit_equal would skip the negative
+    eigenvalue of the modified g and report another mode's limit)."""
+    from strip_model.fem import build_fe_model
+    from strip_model.params import StripParameters
+    from strip_model.stability import NoStableGain, k_crit_equal, k_crit_true
+    model = build_fe_model(StripParameters())
+    t = 600 * 9.80665
+    g = dc_gain(model, t)
+    k = np.array([0.0, 300.0, 0.0, 900.0, 0.0])
+    # independent: the FE stiffness with -k_j at each actuator's DOF, its DC gain
+    import scipy.sparse as sp
+    from scipy.sparse.linalg import splu
+    b = np.asarray(model.inputs)
+    stiff = (model.stiffness(t) - sp.csc_matrix(b @ np.diag(k) @ b.T)).tocsc()
+    g_fe = b.T @ splu(stiff).solve(b)
+    expected = 1.0 / np.linalg.eigvalsh(0.5 * (g_fe + g_fe.T)).max()
+    assert k_crit_true(g, k) == pytest.approx(expected, rel=1e-8)
+    assert k_crit_true(g, 400.0) == pytest.approx(k_crit_equal(g) - 400.0, rel=1e-9)
+    assert k_crit_true(g, np.zeros(5)) == pytest.approx(k_crit_equal(g), rel=1e-12)
+    # one actuator's spring alone can buckle the strip: larger than its own 1 / g_jj
+    buckle = np.array([0.0, 0.0, 1.01 / g[2, 2], 0.0, 0.0])
+    with pytest.raises(NoStableGain, match='statically unstable'):
+        k_crit_true(g, buckle)
+    from strip_model.stability import with_negative_stiffness
+    modified = with_negative_stiffness(g, buckle)
+    assert np.linalg.eigvalsh(modified).min() < 0  # the eigenvalue k_crit_equal skipped
+    k_crit_equal(modified)  # ... and it returns a (meaningless) positive limit
+    # a negative entry is an extra positive stiffness: the limit rises
+    assert k_crit_true(g, [0.0, -300.0, 0.0, 0.0, 0.0]) > k_crit_equal(g)
+    with pytest.raises(ValueError, match='finite'):
+        k_crit_true(g, [0.0, math.nan, 0.0, 0.0, 0.0])

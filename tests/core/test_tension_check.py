@@ -174,8 +174,8 @@ def test_check_agrees_with_a_true_reading_and_disagrees_with_a_false_one(predict
     assert v2.state == 'disagree' and check.reportable(v2)
     # in use 1300 kgf (the reading was trusted before): the gain falls to the strip's
     v3 = check.evaluate(T1300, CONTROLS, T1300, end2 + 3.0)
-    assert v3.ceiling_n == pytest.approx(v3.tension_shown_n)
-    assert v3.ceiling_n < kgf_to_n(800)
+    assert v3.ceiling_n == pytest.approx(v3.tension_range_n[1])  # the upper edge it shows
+    assert v3.tension_shown_n < v3.ceiling_n < kgf_to_n(900)
 
 
 def test_check_waits_when_the_resonance_is_not_visible(predictor, line_600):
@@ -230,3 +230,166 @@ def test_verdicts_drive_the_schedule(predictor, line_600):
     assert sched.update_time(end + 3.0) == 'hold'
     assert apply_verdict(sched, Verdict('disagree', end, T1300, '', ceiling_n=T400))[0] == \
         'fall'
+
+
+def test_runner_holds_a_false_reading_and_raises_on_a_true_one(predictor, line_600):
+    """CrossCheckRunner as the scheduler node drives it (a synchronous worker here): rises
+    wait for the model, the controllers' settings and an agreeing verdict; a false
+    reading (1300 kgf while the strip shows 600 kgf) never raises the gain and is reported
+    once it lasts; switched off, the reading's rules alone apply."""
+    from concurrent.futures import Future
+
+    from strip_model.schedule import GainSchedule, ScheduleSettings, StabilityLimits
+    from strip_model.tension_check import CrossCheckRunner, TensionSupervisor
+    from strip_ros_common.status_keys import Scheduler, keys_of
+
+    def submit(fn, *args):
+        done = Future()
+        done.set_result(predictor if fn is TensionSupervisor.build_predictor else fn(*args))
+        return done
+
+    sched = GainSchedule(ScheduleSettings(tension_min_n=T400, tension_max_n=T1500),
+                         limits=StabilityLimits())
+    k400 = sched.k_applied
+    runner = CrossCheckRunner(TensionCheckSettings(), (T400, T1500), 0.0, submit,
+                              sched.params, sched)
+    assert sched.observe(T600, 0.0)[0] == 'hold' and runner.on_reading(T600, 0.0, sched)
+    assert runner.poll(0.0, sched).kind == 'hold'
+    assert runner.status()['tension_check'] == 'pending'
+    assert 'filter settings' in runner.status()['tension_check_message']
+    runner.set_controls([5.0, 0.7, 5000.0], sched.k_applied, 0.0)
+    w = line_600[True]
+
+    def run(t0, seconds_of_data):
+        """Samples one by one, a poll every 20 ms (the node's timer), rises by time."""
+        steps = []
+        for k in range(int(seconds_of_data * 1000)):
+            t = t0 + (k + 1) * 1e-3
+            runner.on_gap(w[k % w.shape[0]], t, sched.k_applied)
+            if k % 20 == 19:
+                steps.append(runner.poll(t, sched))
+                kind, tension = sched.tick(t)
+                if kind == 'rise':
+                    sched.apply_limit(sched.limits.limit(sched.params, tension))
+                sched.advance(0.02)
+        return t0 + seconds_of_data, steps
+
+    t, _ = run(0.0, 2.0)
+    assert sched.k_applied == pytest.approx(k400)  # the hold is over, the check pends
+    t, _ = run(t, 5.0)  # 4 s of data after the reading, a verdict, the ramp (1.3 s)
+    assert runner.status()['tension_check'] == 'agree', runner.status()
+    k600 = 0.8 * sched.limits.limit(sched.params, T600).k_crit
+    assert sched.k_applied == pytest.approx(k600, rel=1e-6)  # the rise, once confirmed
+    # the meter says 1300 kgf; the strip stays at 600 kgf
+    assert sched.observe(T1300, t)[0] == 'hold' and runner.on_reading(T1300, t, sched)
+    t, steps = run(t, 7.0)
+    assert sched.k_applied <= k600 * (1 + 1e-9)
+    assert runner.status()['tension_check'] == 'disagree'
+    assert 'tension' in runner.problem and 'disagree' in runner.problem
+    assert any(s == 'warn' for step in steps for s, _ in step.logs)
+    assert 'disagree' in sched.event
+    assert set(runner.status()) <= set(keys_of(Scheduler))
+    # off: the paper's scheme, the reading alone raises the gain
+    runner.set_settings(TensionCheckSettings(enabled=False), 0.0, sched)
+    assert runner.problem == '' and sched.ceiling_n is None
+    run(t, 3.0)
+    assert sched.k_applied > 1.5 * k600
+
+
+def test_a_commissioned_line_is_checked_with_its_calibrated_model(predictor, line_600):
+    """The strip at 600 kgf, its meter reading 1.5 x (900 kgf): the nominal model sees a
+    false reading; with the commissioning calibration (scale 1.5: the meter is known to
+    read high) the reading is the strip's tension, and the check agrees.  The runner
+    rebuilds its model when the schedule's calibration changes."""
+    from strip_model.calibration import ModelCalibration
+    from strip_model.tension_check import CalibratedPredictor
+    cal = ModelCalibration(negative_stiffness_n_per_m=(0.0,) * 5, tension_reading_scale=1.5)
+    calibrated = CalibratedPredictor(predictor, cal)
+    reading = 1.5 * T600
+    assert calibrated.fit_hz(reading, CONTROLS) == pytest.approx(predictor.fit_hz(T600, CONTROLS),
+                                                                 rel=1e-6)
+    # per-actuator k_neg (the calibration's) moves the resonance down, as a uniform one
+    k_j = (300.0, 200.0, 250.0, 200.0, 300.0)
+    assert predictor.fit_hz(T600, CONTROLS, k_j) < predictor.fit_hz(T600, CONTROLS)
+    assert predictor.fit_hz(T600, CONTROLS, [250.0] * 5) == pytest.approx(
+        predictor.fit_hz(T600, CONTROLS, 250.0), rel=1e-9)
+    states = {}
+    for name, pred in (('nominal', predictor), ('calibrated', calibrated)):
+        check = TensionCheck(pred, tension_range_n=(T400, T1500))
+        check.note_reading(reading, 0.0)
+        end = feed(check, line_600[True])
+        states[name] = check.evaluate(reading, CONTROLS, reading, end).state
+    assert states == {'nominal': 'disagree', 'calibrated': 'agree'}
+    # the runner follows the schedule's calibration
+    from concurrent.futures import Future
+
+    from strip_model.schedule import GainSchedule, ScheduleSettings, StabilityLimits
+    from strip_model.tension_check import CrossCheckRunner, TensionSupervisor
+
+    def submit(fn, *args):
+        done = Future()
+        if fn is TensionSupervisor.build_predictor:
+            params, calibration = args
+            done.set_result(predictor if calibration is None else
+                            CalibratedPredictor(predictor, calibration))
+        else:
+            done.set_result(fn(*args))
+        return done
+
+    sched = GainSchedule(ScheduleSettings(tension_min_n=T400, tension_max_n=T1500),
+                         limits=StabilityLimits())
+    runner = CrossCheckRunner(TensionCheckSettings(), (T400, T1500), 0.0, submit,
+                              sched.params, sched)
+    runner.poll(0.0, sched)
+    assert runner.supervisor.check.predictor is predictor
+    sched.set_calibration(cal)
+    runner.poll(0.1, sched)
+    assert isinstance(runner.supervisor.check.predictor, CalibratedPredictor)
+    sched.set_calibration(None)
+    runner.poll(0.2, sched)
+    assert runner.supervisor.check.predictor is predictor
+
+
+def test_a_disagreement_stands_until_the_strip_agrees_or_the_reading_changes():
+    """An 'unseen' verdict in the middle of a disagreement (the air knife calmer for a
+    window) neither ends it nor restarts its duration: the WARN and the bound stay until
+    an agreeing verdict or a new reading.  (Seen in the graph: disagree, disagree,
+    unseen, disagree - the report came and went.)"""
+    from strip_model.schedule import GainSchedule, ScheduleSettings, StabilityLimits
+    from strip_model.tension_check import TensionSupervisor
+    sched = GainSchedule(ScheduleSettings(tension_min_n=T400, tension_max_n=T1500),
+                         limits=StabilityLimits())
+    sup = TensionSupervisor(TensionCheckSettings(report_after_s=1.5),
+                            tension_range_n=(T400, T1500))
+    sched.observe(T1300, 0.0)
+    assert sup.on_reading(T1300, 0.0, sched)
+
+    def bad(t):
+        return Verdict('disagree', t, T1300, 'tension reading and strip disagree',
+                       ceiling_n=T400)
+
+    def unseen(t):
+        return Verdict('unseen', t, T1300, 'not visible', ceiling_n=T400)
+
+    assert sup.on_result(bad(4.0), sched)[0] == 'hold'
+    assert sup.problem(sched) == ''  # one verdict: held, not yet reported
+    sup.on_result(unseen(5.0), sched)
+    assert sup.status()['tension_check'] == 'disagree' and sup.problem(sched) == ''
+    sup.on_result(bad(6.0), sched)  # 2 s since the first disagreeing verdict
+    assert 'disagree' in sup.problem(sched) and sup.reported
+    sup.on_result(unseen(7.0), sched)
+    assert 'disagree' in sup.problem(sched)
+    assert sup.status()['tension_check'] == 'disagree'
+    assert sched.ceiling_n == pytest.approx(T400)
+    sup.on_result(Verdict('agree', 8.0, T1300, 'agrees'), sched)
+    assert sup.problem(sched) == '' and sup.status()['tension_check'] == 'agree'
+    assert sched.ceiling_n is None
+    # a new reading ends a disagreement: the next verdict judges the new claim
+    sup.on_result(bad(9.0), sched)
+    sup.on_result(bad(11.0), sched)
+    assert 'disagree' in sup.problem(sched)
+    sched.observe(T600, 11.5)
+    assert sup.on_reading(T600, 11.5, sched)
+    sup.on_result(Verdict('unseen', 16.0, T600, 'not visible', ceiling_n=T600), sched)
+    assert sup.status()['tension_check'] == 'unseen'
+    assert 'disagree' not in sup.problem(sched)

@@ -12,7 +12,8 @@ from strip_model.control import (ChannelController, ChannelSettings, ToneRejecto
 from strip_model.params import kgf_to_n
 from strip_model.guard import InstabilityGuard
 from strip_model.simulation import PlantConfig, RuntimeSettings, StripSimulation
-from strip_model.tuning import BandSettings, BroadbandTuner, tone_path_settings, tone_stability
+from strip_model.tuning import (BandSettings, BroadbandTuner, closed_loop_run, tone_path_settings,
+                                tone_stability)
 
 T600, T1300 = kgf_to_n(600.0), kgf_to_n(1300.0)
 
@@ -99,43 +100,11 @@ def test_plant_eccentricity_follows_line_speed_with_a_continuous_phase(sim):
 
 def _run(sim, tension_n, tuning, tones, seconds, ramp=None, guard=None):
     """Displacements (n, 5) of the plant stepped with five controllers (None: control off);
-    ``ramp`` = (t0, t1, v0, v1) line speed ramp [s, m/s]."""
-    sim.reset()
-    sim.set_tension(tension_n)
-    sim.step_index = 0
-    sim._eccentricity_phase_rad = 0.0
-    sim.command_time_s[:] = -math.inf
-    f = sim.set_line_speed(2.0)
-    chans = None
-    if tuning is not None:
-        settings = ChannelSettings(k_ppf=tuning.k_ppf, filter_damping=tuning.filter_damping,
-                                   filter_frequency_hz=tuning.filter_frequency_hz,
-                                   k_int=5000.0)
-        chans = [ChannelController(settings, None if tones is None else tones[i])
-                 for i in range(5)]
-        for c in chans:
-            if c.tone is not None:
-                c.set_tone_frequency(f)
-    steps = int(round(seconds / 1e-3))
-    out = np.empty((steps, 5))
-    sample = sim.current_sample()
-    for k in range(steps):
-        t = k * 1e-3
-        if ramp is not None and ramp[0] <= t <= ramp[1]:
-            v = ramp[2] + (ramp[3] - ramp[2]) * (t - ramp[0]) / (ramp[1] - ramp[0])
-            f = sim.set_line_speed(v)
-            for c in chans or ():
-                if c.tone is not None:
-                    c.set_tone_frequency(f)
-        w = 0.015 - sample.gaps_m
-        if chans is not None:
-            sim.set_command([1, 2, 3, 4, 5], [c.step(float(w[i]), 1e-3)
-                                              for i, c in enumerate(chans)])
-        sample = sim.step()
-        out[k] = sample.displacement_m
-        if guard is not None:
-            assert guard.update(w, t) is None, guard.trip
-    return out
+    ``ramp`` = (t0, t1, v0, v1) line speed ramp [s, m/s]; the guard must stay quiet."""
+    def quiet(t, w):
+        assert guard.update(w, t) is None, guard.trip
+    return closed_loop_run(sim, tension_n, tuning, tones, seconds, speed_ramp=ramp,
+                           on_sample=None if guard is None else quiet)
 
 
 def _rms(y):
@@ -196,3 +165,79 @@ def test_line_speed_input_validated_like_tension():
     assert speed.speed_m_s == 2.0 and speed.rejected == 6
     with pytest.raises(ValueError):
         LineSpeedInput(roll_diameter_m=0.0)
+
+
+def test_controller_parameters_give_each_channel_its_path_and_follow_the_speed():
+    """channel_supervision.tone_settings / LineSpeedFollower: the node's tone.* values
+    (the default table is the constant default path), each channel's slice of the
+    scheduler's tables, speeds refused with the reason and reported as WARN."""
+    from strip_model.channel_supervision import (LineSpeedFollower, SupervisedChannel,
+                                                 tone_settings)
+    from strip_model.controller_schema import CONTROLLER_SCHEMA
+    from strip_model.health import OK, WARN
+    values = CONTROLLER_SCHEMA.defaults()
+    default = tone_settings(values, 3)
+    for f in (0.5, 5.0, 40.0):
+        assert default.path(f) == pytest.approx(ToneSettings().path(f))
+    values.update({'tone.path_freqs_hz': [4.0, 6.0],
+                   'tone.path_gain_m_per_n': [1e-4 * n for n in range(1, 6) for _ in '12'],
+                   'tone.path_phase_rad': [-0.1 * n for n in range(1, 6) for _ in '12']})
+    CONTROLLER_SCHEMA.validate(values)
+    assert tone_settings(values, 4).path(5.0) == pytest.approx(4e-4 * np.exp(-0.4j))
+    with pytest.raises(ValueError, match='5 x len'):
+        CONTROLLER_SCHEMA.validate(dict(values, **{'tone.path_freqs_hz': [4.0, 5.0, 6.0]}))
+    chans = [SupervisedChannel(n, ChannelController(ChannelSettings(), tone_settings(values, n)),
+                               last_good_wall=0.0) for n in (1, 2)]
+    follow = LineSpeedFollower(values)
+    assert follow.update(2.0, chans) == '' and follow.frequency_hz == pytest.approx(5.0)
+    assert all(c.controller.tone.frequency_hz == pytest.approx(5.0) for c in chans)
+    for bad in (math.nan, -0.1, 5.1, 'fast'):
+        assert 'keeping 2 m/s' in follow.update(bad, chans)
+        assert chans[0].controller.tone.frequency_hz == pytest.approx(5.0)
+    assert follow.adjust(chans[0], OK, 'controlling')[0] == WARN
+    assert follow.update(2.4, chans) == '' and follow.adjust(chans[0], OK, 'x') == (OK, 'x')
+    follow.configure(dict(values, line_speed_max_m_s=2.0, **{'tone.rate_per_s': 2.0}), chans,
+                     {'line_speed_max_m_s': 2.0, 'tone.rate_per_s': 2.0})
+    assert chans[1].controller.tone.frequency_hz == 0.0  # 2.4 m/s no longer valid
+    assert chans[1].controller.tone.settings.rate_per_s == 2.0
+
+
+def test_actuator_noise_is_the_same_band_limited_force_at_every_actuator(sim):
+    """actuator_noise.*: a broadband random force at the five actuators (the disturbance
+    of the broadband tuning): the same at each, its RMS as set, off by default, and
+    not counted as the actuators' applied force."""
+    assert not sim.settings.actuator_noise_enabled
+    sim.reset()
+    sim.set_tension(T600)
+    sim.command_n[:] = 0.0
+    sim.update_settings(actuator_noise_enabled=True, actuator_noise_rms_n=2.0,
+                        eccentricity_enabled=False)
+    try:
+        z = np.array([sim.step().displacement_m for _ in range(3000)])
+    finally:
+        sim.update_settings(actuator_noise_enabled=False, eccentricity_enabled=True)
+    assert np.all(sim.last_force_n == 0.0)
+    assert np.std(z[1000:], axis=0).min() > 1e-6  # it moves the strip
+    # one force at all five: the mirror-symmetric strip answers alike at both edges
+    np.testing.assert_allclose(z[:, 0], z[:, 4], rtol=0, atol=1e-3 * np.abs(z).max())
+    src = sim._actuator_noise_source()
+    draws = np.array([src.next() for _ in range(200000)])
+    assert np.std(draws) == pytest.approx(1.0, rel=0.05)
+    with pytest.raises(ValueError, match='low < high'):
+        sim.update_settings(actuator_noise_band_hz=(30.0, 10.0))
+
+
+def test_plant_line_speed_input_follows_valid_speeds_only(sim):
+    """plant_supervision.PlantLineSpeed: the plant's eccentricity follows /strip/line_speed
+    (f = v / (pi D)); NaN, negative or too fast readings are refused and change nothing."""
+    from strip_model.plant_schema import PLANT_SCHEMA
+    from strip_model.plant_supervision import PlantLineSpeed
+    values = PLANT_SCHEMA.defaults()
+    assert values['roll_diameter_m'] == pytest.approx(sim.config.roll_diameter_m)
+    speed = PlantLineSpeed(values)
+    assert speed.apply(sim, 2.4) == ('', pytest.approx(6.0))
+    for bad in (math.nan, -1.0, 5.5):
+        problem, f = speed.apply(sim, bad)
+        assert 'line speed rejected' in problem and 'keeping 2.4 m/s' in problem
+        assert sim.settings.eccentricity_frequency_hz == pytest.approx(6.0)
+    assert speed.apply(sim, 2.0)[1] == pytest.approx(5.0)

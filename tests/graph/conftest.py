@@ -60,7 +60,8 @@ class Probe:
         n.create_subscription(DiagnosticStatus, topics.PLANT_STATUS, self._on_status,
                               qos.latched())
         n.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag, qos.events())
-        self.tension_pub = n.create_publisher(Float64, topics.TENSION, qos.latched())
+        # the line's (true) tension: the plant follows it, its meter reports /strip/tension
+        self.tension_pub = n.create_publisher(Float64, topics.TENSION_TRUE, qos.latched())
         self.gap_pub = n.create_publisher(JointState, topics.GAPS, qos.control_stream())
         self._param_clients = {}
         self._command_sub = None
@@ -237,3 +238,31 @@ def sine_amplitude(t: np.ndarray, z: np.ndarray, f_hz: float) -> np.ndarray:
                              np.ones_like(t)])
     coef, *_ = np.linalg.lstsq(basis, z, rcond=None)
     return np.hypot(coef[0], coef[1])
+
+
+@pytest.fixture(scope='session')
+def steady_reference(tmp_path_factory):
+    """Phase table (strip-bag analyze) of linerun.SHORT_SCENARIO run once on one host in
+    lockstep, recorded without incident: what the supervision and two-host tests compare
+    their runs with.  A fixed gain, so that each tension level is one steady phase."""
+    from linerun import (
+        STEADY_LINE,
+        STEADY_PARAMETERS,
+        finish,
+        phase_table,
+        start_line,
+        the_bag,
+        write_files,
+    )
+    reservation = reserve_domain()
+    env = dict(os.environ, ROS_DOMAIN_ID=str(reservation.domain_id),
+               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
+    env.pop('ROS_STATIC_PEERS', None)
+    try:
+        tmp = tmp_path_factory.mktemp('reference')
+        config, scenario = write_files(tmp, STEADY_LINE, STEADY_PARAMETERS)
+        rc, out = finish(start_line(config, scenario, env, '--lockstep', nice=True))
+        assert rc == 0, out
+        return phase_table(the_bag(tmp), tmp / 'analysis')
+    finally:
+        reservation.release()

@@ -1,7 +1,8 @@
 """Commissioning end to end: identify a mismatched plant from a recording, calibrate.
 
 The plant has its own truth (extra negative stiffness per actuator, a 3 % thinner strip,
-a tension meter reading 4 % high) that the scheduler does not know.  Run 1: a short
+a tension meter reading 4 % high: the plant publishes that reading on /strip/tension, the
+scheduler and the recording see only it) that the scheduler does not know.  Run 1: a short
 variant of the shipped commissioning scenario (one tension, 800 kgf; 1.2 s plateaus,
 2 s quiet stretch: 36 s simulated instead of 228 s) in lockstep, recorded; `identify`
 on the bag.  Run 2: the same plant with the scheduler loading the calibration at margin
@@ -85,6 +86,23 @@ def test_commissioning_measures_the_true_limit(commissioning):
     assert all(kv['guard_tripped'] == 'False' for kv in schedule)
     assert t['max_test_force_n'] == pytest.approx(2.0)
     assert t['max_displacement_m'] < 1e-3
+    # the plant's truth recovered from the recording: its tension meter's scale (the
+    # scheduler was told the scaled reading on /strip/tension), thickness and negative
+    # stiffness per actuator (mismatch + the actuator model's), each within 3 sigma
+    fit = {n: (v, sd) for n, v, sd in zip(*(result['fit'][k] for k in
+                                           ('names', 'values', 'sigma')))}
+    k_model = float(plant['negative_stiffness_n_per_m'])
+    truth = {'tension_reading_scale': MISMATCH['tension_reading']['scale'],
+             'thickness_scale': MISMATCH['mismatch']['thickness_scale'],
+             **{f'k_{j + 1}': k + k_model for j, k in
+                enumerate(MISMATCH['mismatch']['negative_stiffness_n_per_m'])}}
+    print('fitted (value, sigma) against the truth:',
+          {n: (round(v, 4), round(sd, 4), truth[n]) for n, (v, sd) in fit.items()})
+    for name, true_value in truth.items():
+        value, sd = fit[name]
+        assert abs(value - true_value) <= 3 * sd, (name, value, sd, true_value)
+    assert fit['tension_reading_scale'][1] < 0.01  # resolves the 4 % the meter reads high
+    assert t['tension_reading_n'] == pytest.approx(1.04 * kgf_to_n(TENSION_KGF), rel=1e-3)
 
 
 @pytest.mark.timeout(600)
@@ -94,7 +112,10 @@ def test_calibrated_scheduler_runs_at_margin_0_8_of_the_true_limit(commissioning
                 'initial_tension_kgf': TENSION_KGF,
                 'events': [{'at_s': 0.0, 'log': 'calibrated line, margin 0.8'}]}
     parameters = {'strip_sim': MISMATCH,
-                  'gain_scheduler': {'margin': 0.8,
+                  # no air knife in this short run: the tension cross-check would hold
+                  # the rise from the lowest tension to 800 kgf (it is not what is tested)
+                  'gain_scheduler': {'margin': 0.8, 'tuning': 'paper',
+                                     'tension_check.enabled': False,
                                      'model_calibration_file': result['calibration_file']}}
     bag = _run_line(tmp, 'run2', parameters, scenario, env)
     plant = _statuses(bag, '/strip/plant_status')

@@ -1,8 +1,9 @@
 """Whole graph in lockstep: plant + five-channel controller process (real DDS).
 
 One graph is started for the module and reused: PPF damping against the frequency
-response of the reduced model (1), the stability limit (2), crossbow removal (4), and
-garbage on the inputs (6).
+response of the reduced model (1), the stability limit (2), crossbow removal (4),
+garbage on the inputs (6), and the roll tone following the line speed and rejected
+(issue 15).
 """
 
 import math
@@ -64,7 +65,8 @@ def _restart(line) -> None:
 def predicted_ratio(k_ppf: float, f_hz: float = 5.0):
     """|closed-loop / open-loop| eccentricity response at f_hz per sensor, and the
     open-loop amplitude [m/N], from the full FE model with the plant's damping and entry
-    points and the controller's discrete PPF filter (5 Hz, 0.7, 1 ms)."""
+    points and the controller's discrete PPF filter (5 Hz, 0.7, 1 ms), its force acting
+    computation_delay_samples later (the plant's default 1: z^-1)."""
     import scipy.sparse as sp
     import scipy.sparse.linalg as spla
     from strip_model.control import discrete_response, ppf_discrete
@@ -81,7 +83,9 @@ def predicted_ratio(k_ppf: float, f_hz: float = 5.0):
     x = spla.splu(sp.csc_matrix(dyn)).solve(rhs.astype(complex))
     g = model.outputs @ x
     num, den = ppf_discrete(2 * np.pi * 5.0, 0.7, 1e-3)
-    h = discrete_response(num, den, [f_hz], 1e-3)[0]
+    from strip_model.plant_schema import PLANT_SCHEMA
+    delay = PLANT_SCHEMA['computation_delay_samples'].default
+    h = discrete_response(num, den, [f_hz], 1e-3)[0] * np.exp(-1j * w * 1e-3 * delay)
     closed = np.linalg.solve(np.eye(5) - g[:, :5] * k_ppf * h, g[:, 5])
     return np.abs(closed) / np.abs(g[:, 5]), np.abs(g[:, 5])
 
@@ -204,4 +208,46 @@ def test_garbage_inputs_are_rejected(line):
     assert forces and all(math.isfinite(f) for f in forces)
     probe.record_commands(False)
     _control(line, 0.0, 0.0)
+    line.assert_alive()
+
+
+def test_roll_tone_follows_the_line_speed_and_is_rejected_20_db_below_control_off(line):
+    """/strip/line_speed moves the plant's roll tone (f = v / (pi D)) and every channel's
+    tone rejector; PPF at 0.8 K_crit with the tone rejection takes the tone at the
+    sensors at least 20 dB below control off (issue 15; lockstep, real DDS)."""
+    from std_msgs.msg import Float64
+
+    from strip_ros_common import qos, topics
+    probe = line.probe
+    kc = _kc(line)
+    # the plant starts elsewhere (3 Hz): only following the speed brings it to 5 Hz
+    _plant(line, **{'eccentricity.enabled': True, 'crossbow.enabled': False,
+                    'eccentricity.frequency_hz': 3.0})
+    _control(line, 0.0, 0.0)
+    speed = probe.node.create_publisher(Float64, topics.LINE_SPEED, qos.latched())
+    speed.publish(Float64(data=2.0))  # 2 m/s on the 0.127 m roll: 5 Hz
+
+    def tone_hz():
+        return [float(d.get('tone_frequency_hz', 'nan')) for n, d in probe.diag.items()
+                if n.startswith('strip_ppf_controller: channel')]
+    probe.spin_until(lambda: len(tone_hz()) == 5 and np.allclose(tone_hz(), 5.0), 30.0,
+                     'every channel to follow the line speed')
+    _restart(line)
+    probe.run_for(3.0)
+    t, z = probe.run_for(2.0)
+    off = sine_amplitude(t, z, 5.0)
+    _, open_loop = predicted_ratio(0.0)
+    np.testing.assert_allclose(off, open_loop, rtol=0.1)  # the plant's tone is at 5 Hz
+    res = probe.set_params('/strip_ppf_controller', k_ppf=0.8 * kc,
+                           **{'tone__enabled': True})
+    assert all(r.successful for r in res), [r.reason for r in res]
+    probe.run_for(10.0)
+    t, z = probe.clean_window(2.0)
+    on = sine_amplitude(t, z, 5.0)
+    db = 20 * np.log10(on / off)
+    print(f'5 Hz roll tone, PPF 0.8 K_crit + tone rejection: {np.round(db, 1)} dB against '
+          f'control off ({np.round(off * 1e6, 1)} um)')
+    assert np.all(db <= -20.0), db
+    res = probe.set_params('/strip_ppf_controller', k_ppf=0.0, **{'tone__enabled': False})
+    assert all(r.successful for r in res)
     line.assert_alive()

@@ -41,8 +41,12 @@ STEADY_FROM_S, STEADY_TO_S = 5.0, 11.5
 
 def _start_line(tmp: Path, env: dict, port: int, tag: str, scenario_doc: dict):
     config = tmp / f'{tag}.line.yaml'
-    config.write_text(yaml.safe_dump({'line': {'log_dir': str(tmp / f'{tag}-log'),
-                                               'bag_dir': str(tmp / f'{tag}-bags')}}))
+    # the tension cross-check off: its rise from the lowest tension's gain comes when a
+    # verdict agrees, computed in the scheduler's worker thread at a wall-clock pace, so
+    # two lockstep runs would not settle at the same simulated time (STEADY_FROM_S)
+    config.write_text(yaml.safe_dump({
+        'line': {'log_dir': str(tmp / f'{tag}-log'), 'bag_dir': str(tmp / f'{tag}-bags')},
+        'parameters': {'gain_scheduler': {'tension_check.enabled': False}}}))
     scenario = tmp / f'{tag}.scenario.yaml'
     scenario.write_text(yaml.safe_dump(scenario_doc))
     out = open(tmp / f'{tag}.out', 'w')
@@ -317,6 +321,15 @@ def _stamp(msg) -> int | str:
     return msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
 
 
+def _key(msg):
+    """What identifies one message of a topic: its stamp, and for a DiagnosticArray also
+    the statuses it carries (every node publishes on /diagnostics, several with the same
+    simulated stamp)."""
+    if hasattr(msg, 'status'):
+        return _stamp(msg), tuple(st.name for st in msg.status)
+    return _stamp(msg)
+
+
 def _sim_time_s(client: FoxgloveClient) -> float:
     """The line's simulated time: the last /clock the client received."""
     clock = next(c for c in client.channels.values() if c['topic'] == '/clock')
@@ -353,7 +366,7 @@ def test_every_received_message_equals_the_recorded_one_with_its_stamp(line):
         if m.topic in stores:
             store, name = stores[m.topic]
             msg = store.deserialize_cdr(m.data, name)
-            recorded[m.topic][_stamp(msg)].append((plain(msg), m.data))
+            recorded[m.topic][_key(msg)].append((plain(msg), m.data))
     same_bytes = compared = missed = 0
     for topic in checked:
         store, name = stores[topic]
@@ -361,7 +374,7 @@ def test_every_received_message_equals_the_recorded_one_with_its_stamp(line):
         assert received, f'no message received on {topic}'
         for _, data in received:
             msg = store.deserialize_cdr(data, name)
-            stamp = _stamp(msg)
+            stamp = _key(msg)
             if stamp not in recorded[topic]:
                 # best effort: the recorder lost this sample, the client did not (or, for
                 # a latched topic, it came before the recorder's subscription)
@@ -369,7 +382,7 @@ def test_every_received_message_equals_the_recorded_one_with_its_stamp(line):
                 continue
             candidates = recorded[topic].get(stamp, [])
             assert plain(msg) in [c for c, _ in candidates], \
-                f'{topic}: a message with stamp {stamp} differs from the recording'
+                f'{topic}: a message {stamp} differs from the recording'
             compared += 1
             same_bytes += data in [d for _, d in candidates]
     n_gaps = len(full.by_topic('/strip/gaps'))

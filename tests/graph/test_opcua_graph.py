@@ -1,8 +1,9 @@
 """The OPC UA server on a running line (lockstep, strip-line run, own domain and port).
 
 One line is shared by the tests of this module (module-scoped fixture): browse, values
-against the ROS topics, subscription rate, SetStripData, refusals, a failed sensor, a
-killed and restarted server, and node-opcua as an independent client.
+against the ROS topics, subscription rate, SetStripData, refusals, vibration and flatness
+control off and on, a failed sensor, a killed and restarted server, and node-opcua as an
+independent client.
 """
 
 import asyncio
@@ -16,6 +17,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -53,6 +55,32 @@ class RosWatch:
                                       qos.latched())
         self.node.create_subscription(DiagnosticStatus, topics.SCHEDULE, self._on_schedule,
                                       qos.latched())
+        self.commands = []  # (line time [s], name, message, level) of each operator command
+        self.node.create_subscription(DiagnosticStatus, topics.OPERATOR_COMMANDS, lambda m:
+                                      self.commands.append(({kv.key: kv.value for kv in
+                                                             m.values}, m)), qos.events())
+        self.forces = []  # (stamp [s], efforts) while record_forces() is on
+
+    def record_forces(self):
+        """Start keeping every /strip/force_command (1 kHz: only for one test)."""
+        from sensor_msgs.msg import JointState
+
+        from strip_ros_common import qos, topics
+        forces = self.forces = []
+        self._force_sub = self.node.create_subscription(
+            JointState, topics.FORCE_COMMAND, lambda m: forces.append(
+                (m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, list(m.effort))),
+            qos.control_stream(depth=100, deadline_s=None))
+
+    def stop_forces(self):
+        self.node.destroy_subscription(self._force_sub)
+
+    def command_time(self, call):
+        """Line time [s] at which a controller answered ``call`` (its record)."""
+        self.until(lambda: any(k.get('command') == call for k, _ in self.commands), 20,
+                   f'the record of {call}')
+        return max(float(k['line_time_s']) for k, _ in self.commands
+                   if k.get('command') == call)
 
     def _on_line(self, msg):
         doc = {}
@@ -108,7 +136,11 @@ def line(module_ros_env, tmp_path_factory):
                  'on_node_exit': 'continue'},
         'parameters': {'strip_opcua': {'port': port, 'pki_dir': str(tmp / 'pki'),
                                        'users_file': str(users)},
-                       'strip_sim': {'status_period_s': 0.25}}}))
+                       'strip_sim': {'status_period_s': 0.25},
+                       # OPC UA transport, not the tension cross-check: without it the
+                       # gain follows SetStripData at once and then stays (no air knife
+                       # here, where the check would hold every rise)
+                       'gain_scheduler': {'tension_check.enabled': False}}}))
     scenario = tmp / 'scenario.yaml'
     scenario.write_text(yaml.safe_dump({'name': 'opcua', 'duration_s': 600.0,
                                         'initial_tension_kgf': 600, 'events': []}))
@@ -260,6 +292,86 @@ def test_set_strip_data_moves_the_scheduler_and_bad_writes_change_nothing(line):
     assert abs(float(watch.line['line']['tension_n']) - target) < 1.0
 
 
+async def _call_method(line, name, *args):
+    """Call a method as the operator: (output or the exception, Commands/LastResult)."""
+    client = await _connect(line)
+    async with client:
+        root, idx = await _node(client)
+        try:
+            out = await root.call_method(f'{idx}:{name}', *args)
+        except Exception as exc:  # noqa: BLE001
+            out = exc
+        last = await (await _node(client, 'Commands', 'LastResult'))[0].read_value()
+        return out, last
+
+
+async def _read_values(line, *paths):
+    client = await _connect(line, 'hmi')
+    async with client:
+        return [await (await _node(client, *path))[0].read_value() for path in paths]
+
+
+def _forces_between(watch, t0, t1):
+    return np.array([e for t, e in watch.forces if t0 <= t < t1 and len(e) == 5])
+
+
+def test_set_vibration_control_off_removes_ppf_within_100_ms_and_on_is_bumpless(line):
+    """Issue 11: SetVibrationControl(false) removes the PPF part of every channel's force
+    within 100 ms of line time; with flatness control off too the forces are zero; true
+    brings them back bumplessly.  Flatness goes off first, so what is left of the forces
+    is the PPF part alone and its removal is seen exactly (zero)."""
+    watch = line['watch']
+    watch.record_forces()
+    try:
+        out, last = run(_call_method(line, 'SetFlatnessControl', False))
+        assert last.startswith('Good') and 'flatness control off' in out, (out, last)
+        t_flat = watch.command_time('set_flatness_control(false)')
+        watch.until(lambda: watch.forces and watch.forces[-1][0] > t_flat + 1.0, 60,
+                    'a second of PPF-only forces')
+        before = _forces_between(watch, t_flat + 0.5, t_flat + 1.0)
+        assert np.all(np.ptp(before, axis=0) > 0.0)  # PPF at work on every channel
+        out, last = run(_call_method(line, 'SetVibrationControl', False))
+        assert last.startswith('Good') and 'vibration control off' in out, (out, last)
+        t_off = watch.command_time('set_vibration_control(false)')
+        watch.until(lambda: watch.forces[-1][0] > t_off + 0.5, 60, 'forces after the off')
+        after = [(t, e) for t, e in watch.forces if t >= t_off and len(e) == 5]
+        nonzero = [t for t, e in after if any(f != 0.0 for f in e)]
+        gone_s = (max(nonzero) - t_off) if nonzero else 0.0
+        print(f'PPF force gone {gone_s * 1e3:.0f} ms of line time after the command '
+              '(target: within 100 ms)')
+        assert gone_s <= 0.1 and len(after) > 300
+        watch.until(lambda: watch.line['line']['control_mode'] == 'off'
+                    and all(watch.line[f'channel {n}']['state'] == 'off' for n in range(1, 6))
+                    and watch.line['channel 2']['control_mode'] == 'off', 10, 'mode off')
+        # the per-channel mode on OPC UA too (the server refreshes every 0.1 s)
+        time.sleep(0.5)
+        modes = run(_read_values(line, *[('Channels', f'Channel{n}', 'ControlMode')
+                                         for n in range(1, 6)]))
+        assert modes == ['off'] * 5, modes
+        # on again: the PPF force comes back as a ramp (50 ms), not a step: no sample
+        # changes by more than a small share of the swing (a switch would step by up
+        # to the whole amplitude)
+        out, last = run(_call_method(line, 'SetVibrationControl', True))
+        assert last.startswith('Good'), last
+        t_on = watch.command_time('set_vibration_control(true)')
+        watch.until(lambda: watch.forces[-1][0] > t_on + 1.0, 60, 'forces after the on')
+        back = _forces_between(watch, t_on - 0.01, t_on + 1.0)
+        amplitude = np.abs(back).max(axis=0)
+        jumps = np.abs(np.diff(_forces_between(watch, t_on - 0.01, t_on + 0.2),
+                               axis=0)).max(axis=0)
+        print(f'switching on: largest force step per sample {np.round(jumps, 5)} N, '
+              f'PPF amplitude {np.round(amplitude, 4)} N')
+        assert np.all(jumps <= 0.15 * amplitude), (jumps, amplitude)
+        again = _forces_between(watch, t_on + 0.5, t_on + 1.0)
+        assert np.all(np.ptp(again, axis=0) > 0.0)  # the PPF force is back
+        out, last = run(_call_method(line, 'SetFlatnessControl', True))
+        assert last.startswith('Good'), last
+        watch.until(lambda: watch.line['line']['control_mode'] == 'vibration+flatness', 10,
+                    'mode back on')
+    finally:
+        watch.stop_forces()
+
+
 def test_failed_sensor_shows_on_ros_and_opcua_and_reset_brings_it_back(line):
     watch = line['watch']
     assert watch.set_param('/strip_sim', 'sensor.fault_channel', 3).successful
@@ -276,8 +388,9 @@ def _failed_sensor(line, watch):
     print(f'channel 3 faulted on /strip/line_status after {time.monotonic() - t0:.2f} s')
     assert watch.line['channel 3']['health_name'] == 'FAILURE'
     assert watch.line['channel 3']['_message']  # the reason
-    others = {n: watch.line[f'channel {n}']['state'] for n in (1, 2, 4, 5)}
-    assert all(v in ('controlling', 'saturated') for v in others.values()), others
+    others = {n: (watch.line[f'channel {n}']['state'], watch.line[f'channel {n}']['_message'])
+              for n in (1, 2, 4, 5)}
+    assert all(v[0] in ('controlling', 'saturated') for v in others.values()), others
 
     async def read():
         client = await _connect(line)
@@ -292,39 +405,50 @@ def _failed_sensor(line, watch):
     health, message, alarm, other = run(read())
     assert health == 'FAILURE' and message and alarm is True
     assert other in ('controlling', 'saturated')
+    # a refused command: enabling control while channel 3's sensor is faulted
+    out, last = run(_call_method(line, 'SetVibrationControl', True))
+    assert 'BadInvalidState' in type(out).__name__, out
+    assert last.startswith('BadInvalidState') and 'channel 3: sensor faulted' in last, last
+    def refused():
+        return [m for k, m in watch.commands if k.get('command') ==
+                'set_vibration_control(true)' and k.get('success') == 'false']
+    watch.until(refused, 20, 'the record of the refused command')
+    assert 'sensor faulted' in refused()[-1].message
+    # and a reset refused while the data is still bad
+    out, last = run(_call_method(line, 'ResetFaults'))
+    assert 'BadInvalidState' in type(out).__name__ and 'still bad' in last, last
     assert watch.set_param('/strip_sim', 'sensor.fault_channel', 0).successful
-
-    async def reset():
-        client = await _connect(line)
-        async with client:
-            root, idx = await _node(client)
-            await root.call_method(f'{idx}:ResetFaults')
-            return await root.call_method(f'{idx}:AcknowledgeAlarms')
-    assert 'acknowledged' in run(reset())
+    # good data again: the fault stays latched until the operator's reset
+    watch.until(lambda: 'reset_faults to resume' in watch.line['channel 3']['_message'], 30,
+                'channel 3 to report good data on a latched fault')
+    assert watch.line['channel 3']['state'] == 'faulted'
+    out, last = run(_call_method(line, 'ResetFaults'))
+    assert last.startswith('Good') and 'channels [3] reset' in out, (out, last)
+    out, _ = run(_call_method(line, 'AcknowledgeAlarms'))
+    assert 'acknowledged' in out
     watch.until(lambda: watch.line['channel 3']['state'] == 'controlling', 30,
                 'channel 3 to control again')
 
 
 def test_killed_server_leaves_the_line_running_and_a_restarted_one_serves(line):
+    """The OPC UA server is non-critical: killed, the line goes on and the launcher
+    restarts it (back-off 0.5 s); the restarted server serves."""
     watch, tmp = line['watch'], line['tmp']
-    pids = yaml.safe_load(next((tmp / 'log').glob('*/pids.yaml')).read_text())
-    os.kill(pids['strip_opcua'], signal.SIGKILL)
+    pids_file = next((tmp / 'log').glob('*/pids.yaml'))
+    killed = yaml.safe_load(pids_file.read_text())['strip_opcua']
+    os.kill(killed, signal.SIGKILL)
     watch.spin(0.5)
     t_line = float(watch.plant['sim_time_s'])
     try:
         watch.until(lambda: float(watch.plant['sim_time_s']) > t_line + 2.0, 60,
                     'the line to go on without the OPC UA server')
+        watch.until(lambda: yaml.safe_load(pids_file.read_text())['strip_opcua'] != killed,
+                    60, 'the launcher to restart the OPC UA server (a new pid in pids.yaml)')
     except AssertionError as exc:
         raise AssertionError(f'{exc}\n{logs(line)}') from None
     assert line['proc'].poll() is None, logs(line)
-    params = next((tmp / 'log').glob('*/params.yaml'))
-    log = tmp / 'restarted_opcua.log'
-    with open(log, 'w') as out:
-        restarted = subprocess.Popen([str(BIN / 'strip_opcua'), '--ros-args', '--params-file',
-                                      str(params), '-r', '__node:=strip_opcua'],
-                                     env=line['env'], cwd=tmp, stdout=out,
-                                     stderr=subprocess.STDOUT)
-    line.setdefault('extra', []).append(restarted)
+    assert 'strip_opcua restarted (pid' in (tmp / 'strip-line.out').read_text(), logs(line)
+    log = next((tmp / 'log').glob('*/strip_opcua.log'))
 
     async def read():
         error = None

@@ -24,8 +24,12 @@ from strip_ros_common import qos, topics
 
 pytestmark = pytest.mark.ros
 T600, T800 = kgf_to_n(600), kgf_to_n(800)
+# the tension cross-check needs the strip's resonance in /strip/gaps: off where a test is
+# about the schedule's other rules (its own tests: tests/core/test_tension_check.py and
+# the graph, tests/graph/test_tension_graph.py)
+NO_CHECK = Parameter('tension_check.enabled', value=False)
 FAST = [Parameter('rise_hold_s', value=0.0), Parameter('rise_rate_n_per_m_s', value=1e5),
-        Parameter('precompute_step_n', value=0.0)]
+        Parameter('precompute_step_n', value=0.0), NO_CHECK]
 
 
 @functools.lru_cache(maxsize=None)
@@ -43,6 +47,10 @@ class Line:
     """Scheduler + controller under test and a probe playing tension meter and plant."""
 
     def __init__(self, context, overrides=()):
+        overrides = list(overrides)
+        if not any(p.name == 'tuning' for p in overrides):
+            # these tests check the gain law margin (K_crit - k_neg): the paper's schedule
+            overrides.append(Parameter('tuning', value='paper'))
         self.controller = PpfControllerNode(context=context)
         self.scheduler = GainSchedulerNode(context=context, parameter_overrides=list(overrides))
         self.probe = rclpy.create_node('probe', context=context)
@@ -74,10 +82,11 @@ class Line:
         """What the scheduler believes, for assertion messages."""
         d = self.scheduler.schedule.decision()
         links = [(k.name, k.acked, k.pending is not None, k.last_error)
-                 for k in self.scheduler._links]
+                 for k in self.scheduler.core.links]
         return (f'k_ppf={self.k_ppf()} tension={d.tension_n} used={d.tension_used_n} '
                 f'target={d.k_target} applied={d.k_applied} event={d.event!r} '
-                f'jobs={len(self.scheduler._jobs)} ticks={self.scheduler._ticks} links={links} '
+                f'jobs={len(self.scheduler.core.work.jobs)} ticks={self.scheduler.core.ticks} '
+                f'links={links} '
                 f'graph={self.probe.get_node_names_and_namespaces()}')
 
     def send_tension(self, value):
@@ -125,13 +134,19 @@ def test_initial_gain_then_rise_and_fall(line):
     ln.send_tension(T600 + 20.0)
     low = expected_gain(T600 + 20.0)
     assert ln.spin_until(lambda: ln.k_ppf() <= low + 1e-6)
-    assert 'fell' in ln.scheduler.schedule.event or 'fall' in ln.scheduler.schedule.event
+    # the gain may first fall to a cached (lower, conservative) grid limit; the limit
+    # computed for the tension itself always follows, and a fall never rises at once
+    fall = f'tension fall to {T600 + 20.0:.1f} N'
+    assert ln.spin_until(lambda: ln.scheduler.schedule.event == fall), \
+        ln.scheduler.schedule.event
+    assert ln.k_ppf() <= low + 1e-6
+    assert ln.scheduler.schedule.k_target == pytest.approx(low, rel=1e-9)
 
 
 def test_rise_is_rate_limited(line):
     ln = line([Parameter('rise_hold_s', value=0.0),
                Parameter('rise_rate_n_per_m_s', value=500.0),
-               Parameter('precompute_step_n', value=0.0)])
+               Parameter('precompute_step_n', value=0.0), NO_CHECK])
     initial = expected_gain(T600)
     assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(initial, rel=1e-9))
     ln.send_tension(T800)
@@ -142,6 +157,43 @@ def test_rise_is_rate_limited(line):
     assert ln.k_ppf() < expected_gain(T800)  # still ramping, not jumped to the target
 
 
+def test_a_tension_published_once_completes_the_rise(line):
+    """One publication (a PLC, an OPC UA write), the shipped 1 s hold: the rise comes on
+    the node's clock, without another reading."""
+    ln = line([Parameter('rise_rate_n_per_m_s', value=1e5),
+               Parameter('precompute_step_n', value=0.0), NO_CHECK])
+    initial = expected_gain(T600)
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(initial, rel=1e-9))
+    ln.send_tension(T800)
+    t0 = time.monotonic()
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(expected_gain(T800), rel=1e-9)), \
+        ln.state()
+    assert time.monotonic() - t0 >= 0.9  # not before the hold
+    assert ln.probe.count_publishers(topics.TENSION) == 1
+
+
+def test_the_cross_check_holds_rises_until_it_has_seen_the_strip(line):
+    """Shipped settings (check on), no gap data: the rise waits, the schedule says why;
+    switching the check off releases it; its parameters are validated."""
+    ln = line([Parameter('rise_hold_s', value=0.2), Parameter('precompute_step_n', value=0.0),
+               Parameter('rise_rate_n_per_m_s', value=1e5)])
+    initial = expected_gain(T600)
+    # generous: the check's model is built in a thread of this process at start
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(initial, rel=1e-9), timeout=60.0)
+    ln.send_tension(T800)
+    ln.spin_until(lambda: False, timeout=1.5)
+    assert ln.k_ppf() == pytest.approx(initial, rel=1e-9)
+    assert ln.spin_until(lambda: ln.latest().get('tension_check') == 'pending')
+    for bad in (Parameter('tension_check.tolerance', value=0.0),
+                Parameter('tension_check.min_prominence', value=0.5),
+                Parameter('tension_check.window_s', value=8.0)):
+        assert not ln.scheduler.set_parameters([bad])[0].successful, bad.name
+    assert ln.scheduler.set_parameters([NO_CHECK])[0].successful
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(expected_gain(T800), rel=1e-9)), \
+        ln.state()
+    assert ln.spin_until(lambda: ln.latest().get('tension_check') == 'off')
+
+
 def test_invalid_tension_rejected_and_gain_kept(line):
     ln = line(FAST)
     ln.send_tension(T800)
@@ -149,7 +201,7 @@ def test_invalid_tension_rejected_and_gain_kept(line):
     assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(high, rel=1e-9))
     for bad in (math.nan, -5.0, 1e7):
         ln.send_tension(bad)
-    assert ln.spin_until(lambda: ln.scheduler._rejected_tensions >= 3)
+    assert ln.spin_until(lambda: ln.scheduler.core.rejected_tensions >= 3)
     assert ln.k_ppf() == pytest.approx(high, rel=1e-9)
     ln.scheduler._publish_diagnostics()
     assert ln.spin_until(lambda: any(s.level == DiagnosticStatus.WARN and 'rejected' in s.message
@@ -167,7 +219,7 @@ def test_coil_change_rebuilds_the_model(line):
     assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(expected, rel=1e-9), timeout=10.0)
     assert ln.spin_until(lambda: float(ln.latest()['width_m']) == 1.1)
     ln.coil.publish(Float64MultiArray(data=[0.8, 0.6e-3]))  # magnets would be off the strip
-    assert ln.spin_until(lambda: 'coil' in ln.scheduler._problems)
+    assert ln.spin_until(lambda: 'coil' in ln.scheduler.core.problems)
     assert ln.k_ppf() == pytest.approx(expected, rel=1e-9)
 
 
@@ -229,7 +281,7 @@ def test_guard_trips_cuts_gain_latches_and_resets(line):
         ln.spin_until(lambda: ln.reset_client.service_is_ready())
     future = ln.reset_client.call_async(Trigger.Request())
     assert ln.spin_until(future.done)
-    assert future.result().success
+    assert future.result().success and 'guard reset (was: ' in future.result().message
     assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(expected_gain(T800), rel=1e-9))
 
 
@@ -239,7 +291,7 @@ def test_guard_quiet_on_steady_vibration(line):
     assert _growing_gaps(ln, 1.5, rate=0.0) is None
     ln.spin_until(lambda: False, timeout=0.2)
     assert not ln.scheduler.guarded.tripped
-    assert ln.scheduler._guard_samples > 750  # most of the 1500 samples were seen
+    assert ln.scheduler.core.guard_samples > 750  # most of the 1500 samples were seen
 
 
 def test_bad_configuration_exits_with_one_line(ros_env):
@@ -281,3 +333,47 @@ def test_model_calibration_file_sets_the_measured_limit(line, tmp_path):
     # back to the nominal model
     assert node.set_parameters([Parameter('model_calibration_file', value='')])[0].successful
     assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(nominal, rel=1e-9)), ln.state()
+
+
+def test_broadband_tuning_reaches_the_controller_in_one_request_and_paper_is_one_switch_away(
+        line):
+    """tuning: broadband (the default): the tuning of the limit in force (its own thread)
+    puts filter, damping, gain and the tone path tables on the controller together, and
+    /strip/schedule names them; tuning: paper brings back 5 Hz / 0.7 / margin K_crit and
+    the default path."""
+    from strip_model.controller_schema import CONTROLLER_SCHEMA
+    ln = line(FAST + [Parameter('tuning', value='broadband')])
+    ctrl = ln.controller
+
+    def tuned():
+        d = ln.latest()
+        return d.get('filter_frequency_hz') not in (None, 'controllers') and \
+            ctrl.get_parameter('filter_frequency_hz').value == pytest.approx(
+                float(d['filter_frequency_hz']), rel=1e-3)
+    assert ln.spin_until(tuned, timeout=120.0), ln.state()
+    d = ln.latest()
+    f, xi, k = (float(d[key]) for key in ('filter_frequency_hz', 'filter_damping', 'k_target'))
+    assert 6.0 < f < 8.0 and 0.3 < xi < 0.6, d
+    assert k < 0.6 * float(d['k_crit_true']) and float(d['predicted_broadband_db']) < -6.0
+    assert d['tuning'] == 'broadband' and 'broadband tuning' in d['event']
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(k, rel=1e-6)), ln.state()
+    assert ctrl.get_parameter('filter_damping').value == pytest.approx(xi, rel=1e-3)
+    freqs = list(ctrl.get_parameter('tone.path_freqs_hz').value)
+    assert len(freqs) > 50 and 1.0 <= freqs[0] < freqs[-1] <= 15.0
+    tone = ctrl.channels[2].controller.tone.settings
+    assert tone.enabled and tone.path_freqs_hz == pytest.approx(freqs)
+    # the model's path of channel 3 at 5 Hz: PPF loops closed, below the first mode
+    assert 1e-5 < abs(tone.path(5.0)) < 1e-3
+    # the paper's schedule, one switch away
+    res = ln.scheduler.set_parameters([Parameter('tuning', value='paper')])
+    assert res[0].successful
+    k_paper = expected_gain(T600)
+    default = CONTROLLER_SCHEMA.defaults()
+    assert ln.spin_until(lambda: ctrl.get_parameter('filter_frequency_hz').value == 5.0
+                         and ln.k_ppf() == pytest.approx(k_paper, rel=1e-6)), ln.state()
+    assert ctrl.get_parameter('filter_damping').value == 0.7
+    assert not ctrl.channels[2].controller.tone.settings.enabled
+    assert list(ctrl.get_parameter('tone.path_freqs_hz').value) == \
+        default['tone.path_freqs_hz']
+    assert ln.spin_until(lambda: ln.latest().get('tuning') == 'paper' and
+                         ln.latest().get('filter_frequency_hz') == 'controllers')

@@ -10,6 +10,7 @@ from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from std_srvs.srv import SetBool, Trigger
 from strip_model.control import ChannelController, ChannelSettings
 from strip_ppf_controller.node import PpfControllerNode
 
@@ -72,6 +73,14 @@ class Harness:
                    if (c.header.stamp.sec, c.header.stamp.nanosec) == key]
         assert answers, 'no force command answered the gap sample'
         return answers[-1]
+
+    def call(self, srv_type, name, request=None):
+        """Call the node's ~/name service and return the response."""
+        cli = self.probe.create_client(srv_type, f'/{self.node.get_name()}/{name}')
+        assert self.spin_until(cli.service_is_ready), f'no service {name}'
+        future = cli.call_async(request if request is not None else srv_type.Request())
+        assert self.spin_until(future.done), f'no answer from {name}'
+        return future.result()
 
     def statuses(self):
         return [s for arr in self.diagnostics for s in arr.status]
@@ -198,10 +207,51 @@ def test_dead_input_zeroes_output_reports_and_recovers(harness):
     assert zero and all(f == 0.0 for f in zero[-1].effort)
     assert all(ch.controller.force_n == 0.0 for ch in h.node.channels)
     h.diagnostics.clear()
+    # good data again: the fault is latched, output zero until the operator's reset
     cmd = h.send([NOMINAL - 0.003] * 5)
-    assert abs(cmd.effort[0]) < 1.0  # restarts from zero states, no kick
+    assert list(cmd.effort) == [0.0] * 5
+    answer = h.call(Trigger, 'reset_faults')
+    assert answer.success and 'controlling from zero states' in answer.message, answer.message
+    cmd = h.send([NOMINAL - 0.003] * 5)
+    assert cmd.effort[0] != 0.0 and abs(cmd.effort[0]) < 1.0  # from zero states, no kick
     assert h.spin_until(lambda: h.statuses() and all(
         s.level != DiagnosticStatus.ERROR for s in h.statuses()[-5:]), timeout=2.0)
+
+
+def test_operator_commands_switch_control_bumplessly_refuse_and_are_recorded(harness):
+    h = harness(overrides=[Parameter('k_int', value=0.0)])
+    records = []
+    h.probe.create_subscription(DiagnosticStatus, topics.OPERATOR_COMMANDS, records.append,
+                                qos.events())
+    start = h.now()
+    stamps = iter(start + rclpy.duration.Duration(nanoseconds=k * 1_000_000)
+                  for k in range(1, 1000))  # samples 1 ms apart
+    for _ in range(20):
+        on = h.send([NOMINAL - 0.003] * 5, stamp=next(stamps))
+    assert on.effort[0] != 0.0
+    answer = h.call(SetBool, 'set_vibration_control', SetBool.Request(data=False))
+    assert answer.success and 'vibration control off' in answer.message
+    forces = [h.send([NOMINAL - 0.003] * 5, stamp=next(stamps)).effort[0] for _ in range(60)]
+    assert forces[0] != 0.0 and forces[50] == forces[-1] == 0.0  # ramped out in 50 ms
+    assert h.spin_until(lambda: any(s.values and dict((kv.key, kv.value) for kv in s.values)
+                                    .get('vibration_control') == 'false'
+                                    for s in h.statuses()))
+    # a refused command: channel 2's sensor fails until the timeout, enabling is refused
+    for _ in range(5):
+        h.send([NOMINAL - 0.003, math.nan, NOMINAL - 0.003, NOMINAL - 0.003, NOMINAL - 0.003],
+               stamp=next(stamps))
+    node = h.node
+    node.supervisor.channels[1].last_good_wall -= 10.0
+    node._check_inputs()
+    refused = h.call(SetBool, 'set_vibration_control', SetBool.Request(data=True))
+    assert not refused.success and 'channel 2: sensor faulted' in refused.message
+    assert not any(ch.controller.vibration_on for ch in node.channels)  # nothing changed
+    assert h.spin_until(lambda: len(records) >= 2)
+    done, no = records[0], records[-1]
+    assert done.level == DiagnosticStatus.OK and no.level == DiagnosticStatus.WARN
+    keys = {kv.key: kv.value for kv in no.values}
+    assert keys['command'] == 'set_vibration_control(true)' and keys['success'] == 'false'
+    assert no.name == 'strip_ppf_controller: command' and 'refused' in no.message
 
 
 def test_single_channel_arrangement(harness):
@@ -267,3 +317,51 @@ def test_sim_time_pause_keeps_states(harness):
     expected = reference.step(0.002, 1e-3)
     cmd = h.send([NOMINAL - 0.002] * 5, stamp=stamp)
     assert cmd.effort[0] == pytest.approx(expected)  # ... and control resumes, no reset
+
+
+def test_line_speed_sets_the_tone_and_bad_readings_are_rejected(harness):
+    """/strip/line_speed (validated like the tension): a good reading gives every channel
+    its roll tone f = v / (pi D); a bad one is refused, WARN, the last valid one kept; the
+    tone parameters and the scheduler's path tables reach every channel's rejector."""
+    from std_msgs.msg import Float64
+    h = harness(overrides=[Parameter('diagnostics_period_s', value=0.05),
+                           Parameter('input_timeout_s', value=10.0)])
+    h.send([NOMINAL] * 5)
+    pub = h.probe.create_publisher(Float64, topics.LINE_SPEED, qos.latched())
+    pub.publish(Float64(data=2.0))
+    assert h.spin_until(lambda: all(abs(ch.controller.tone.frequency_hz - 5.0) < 1e-9
+                                    for ch in h.node.channels))
+    for bad in (math.nan, -1.0, 50.0):
+        h.node.line_speed.problem = ''
+        pub.publish(Float64(data=bad))
+        assert h.spin_until(lambda: 'line speed rejected' in h.node.line_speed.problem)
+        assert all(abs(ch.controller.tone.frequency_hz - 5.0) < 1e-9 for ch in h.node.channels)
+
+    def warned():  # samples keep coming (a loaded machine would fault a silent input)
+        h.send([NOMINAL] * 5)
+        return any(s.level == DiagnosticStatus.WARN and 'line speed rejected' in s.message
+                   and values(s)['tone_frequency_hz'] == '5.0' for s in h.statuses()[-10:])
+    assert h.spin_until(warned, timeout=30.0), [(s.level, s.message)
+                                                for s in h.statuses()[-5:]]
+    res = h.node.set_parameters([Parameter('tone.rate_per_s', value=0.0)])
+    assert not res[0].successful and 'tone.rate_per_s' in res[0].reason
+    freqs = [4.0, 6.0]
+    gains = [1e-4 * n for n in range(1, 6) for _ in freqs]
+    phases = [-0.5] * 10
+    res = h.node.set_parameters_atomically([
+        Parameter('tone.path_freqs_hz', value=[4.0, 5.0, 6.0]),
+        Parameter('tone.path_gain_m_per_n', value=gains),
+        Parameter('tone.path_phase_rad', value=phases)])
+    assert not res.successful and '5 x len' in res.reason, res.reason
+    res = h.node.set_parameters_atomically([
+        Parameter('tone.rate_per_s', value=1.0), Parameter('tone.path_freqs_hz', value=freqs),
+        Parameter('tone.path_gain_m_per_n', value=gains),
+        Parameter('tone.path_phase_rad', value=phases)])
+    assert res.successful, res.reason
+    for ch in h.node.channels:
+        s = ch.controller.tone.settings
+        assert s.rate_per_s == 1.0 and s.path_freqs_hz == (4.0, 6.0)
+        assert s.path_gain_m_per_n == pytest.approx((1e-4 * ch.number,) * 2)
+    res = h.node.set_parameters([Parameter('line_speed_max_m_s', value=1.0)])
+    assert res[0].successful
+    assert all(ch.controller.tone.frequency_hz == 0.0 for ch in h.node.channels)

@@ -44,7 +44,11 @@ class Probe:
         n.create_subscription(DiagnosticStatus, topics.PLANT_STATUS, self._on_status,
                               qos.latched())
         self.cmd_pub = n.create_publisher(JointState, topics.FORCE_COMMAND, qos.control_stream())
-        self.tension_pub = n.create_publisher(Float64, topics.TENSION, qos.latched())
+        # the line's true tension in; the plant's tension meter out on /strip/tension
+        self.tension_pub = n.create_publisher(Float64, topics.TENSION_TRUE, qos.latched())
+        self.readings = []
+        n.create_subscription(Float64, topics.TENSION, lambda m: self.readings.append(m.data),
+                              qos.latched())
 
     def _on_gaps(self, msg):
         from sensor_msgs.msg import JointState
@@ -108,22 +112,64 @@ def test_lockstep_alone_publishes_and_reports_dead_channels(graph):
     assert float(probe.status['k_crit_ideal_n_per_m']) == pytest.approx(full, rel=2e-3)
 
 
-def test_lockstep_waits_for_the_controller_and_applies_its_force(graph):
+@pytest.mark.parametrize('delay', [1, 0])
+def test_lockstep_waits_for_the_controller_and_applies_its_force(graph, delay):
     plant, probe, ex = graph(**{'lockstep.channels': [1], 'lockstep.startup_timeout_s': 10.0,
-                                'lockstep.channel_timeout_s': 1.0})
+                                'lockstep.channel_timeout_s': 1.0,
+                                'computation_delay_samples': delay})
     probe.answer = (['actuator_1'], [5.0])
     _run(plant, ex, lambda: plant.sim.step_index >= 200)
     assert plant.dead == set()
     answered = [round(t * 1000) for t, _ in probe.gaps]
-    assert plant.sim.step_index <= len(set(answered))  # never stepped ahead of an answer
+    # the default (computation_delay_samples 1) pipelines: at most one step ahead of the
+    # answers, as the answer to k acts from t_k+1 on; without the delay never ahead
+    assert plant.sim.delay_samples == delay and plant.loop.pipelined == bool(delay)
+    assert plant.sim.step_index <= len(set(answered)) + delay
     assert probe.applied[-1][0] == pytest.approx(5.0)
     assert probe.applied[-1][1:] == [0.0, 0.0, 0.0, 0.0]
     # the answer stops: after channel_timeout_s the plant goes on without channel 1
     probe.answer = None
     n = plant.sim.step_index
-    _run(plant, ex, lambda: plant.dead == {1} and plant.sim.step_index > n + 50, 30.0)
+    # (50 ms command timeout: with the delay the last answer acts one sample later)
+    _run(plant, ex, lambda: plant.dead == {1} and plant.sim.step_index > n + 60, 30.0)
     assert plant.sim.last_force_n[0] == 0.0  # command timed out: zero force
     assert plant.sim.timed_out_channels()[0]
+
+
+def test_recorded_lockstep_holds_the_first_step_until_the_recorder_hears_the_loop(graph):
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+    from strip_ros_common import qos, topics
+    from strip_ros_common.status_keys import Recorder as Keys
+    plant, probe, ex = graph(**{'lockstep.channels': [1], 'lockstep.startup_timeout_s': 10.0,
+                                'lockstep.channel_timeout_s': 1.0,
+                                'lockstep.wait_for_recording_s': 20.0})
+    probe.answer = (['actuator_1'], [5.0])
+    pub = probe.node.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, qos.events())
+    state = {'t0': None, 'heard': False, 'step_at_release': None}
+
+    def recorder_status():
+        now = time.monotonic()
+        state['t0'] = state['t0'] or now
+        if not state['heard'] and now - state['t0'] > 1.0 and len(probe.gaps) > 20:
+            state['heard'] = True
+            state['step_at_release'] = plant.sim.step_index
+        heard = str(state['heard']).lower()
+        values = {Keys.PUBLISHERS_PREFIX + topics.GAPS: '1',
+                  Keys.HEARD_PREFIX + topics.GAPS: 'true',
+                  Keys.PUBLISHERS_PREFIX + topics.FORCE_COMMAND: '1',
+                  Keys.HEARD_PREFIX + topics.FORCE_COMMAND: heard,  # the answers not yet
+                  Keys.PUBLISHERS_PREFIX + topics.DISPLACEMENT_TRUE: '1',
+                  Keys.PUBLISHERS_PREFIX + topics.FORCE_APPLIED: '1'}
+        pub.publish(DiagnosticArray(status=[DiagnosticStatus(
+            name=Keys.NAME, values=[KeyValue(key=k, value=v) for k, v in values.items()])]))
+
+    probe.node.create_timer(0.05, recorder_status)
+    _run(plant, ex, lambda: plant.sim.step_index >= 100, 30.0)
+    # answered, but held (the first sample re-sent) until the recorder heard the answers
+    assert state['step_at_release'] == 0
+    assert sum(1 for t, _ in probe.gaps if t == 0.0) > 10
+    assert probe.applied[-1][0] == pytest.approx(5.0)
 
 
 def test_realtime_plant_warns_when_loops_close_late(graph):
@@ -145,7 +191,7 @@ def test_inputs_and_parameters_are_validated(graph):
     _run(plant, ex, lambda: plant.sim.step_index > 50)
     for i, value in enumerate((-100.0, float('nan'), float('inf'))):
         probe.tension_pub.publish(Float64(data=value))
-        _run(plant, ex, lambda: plant.rejected_tensions > i, 5.0)
+        _run(plant, ex, lambda: plant.inputs.rejected_tensions > i, 5.0)
     assert plant.sim.tension_n == pytest.approx(600 * 9.80665)
     probe.tension_pub.publish(Float64(data=1300 * 9.80665))
     _run(plant, ex, lambda: abs(plant.sim.tension_n - 1300 * 9.80665) < 1e-6, 5.0)
@@ -178,3 +224,43 @@ def test_bad_structural_configuration_is_refused(rclpy_context):
         _make(rclpy_context, mode='fast')
     with pytest.raises(ValueError, match='lockstep.channels'):
         _make(rclpy_context, **{'lockstep.channels': [1, 1]})
+
+
+def test_the_tension_meter_reports_the_reading_and_the_strip_keeps_its_true_tension(graph):
+    """/strip/tension is the meter: on change only with period 0 (a PLC), its fault
+    (tension_reading.override_n, the scenario's tension_reading_kgf) moves the reading and
+    never the strip; /strip/tension_true moves both."""
+    from rclpy.parameter import Parameter
+    from std_msgs.msg import Float64
+    t600, t1300 = 600 * 9.80665, 1300 * 9.80665
+    plant, probe, ex = graph(**{'tension_reading.period_s': 0.0})
+    _run(plant, ex, lambda: plant.sim.step_index > 300 and probe.readings)
+    assert probe.readings == [pytest.approx(t600)]  # once, however many samples
+    assert plant.set_parameters([Parameter('tension_reading.override_n', value=t1300)])[0] \
+        .successful
+    _run(plant, ex, lambda: len(probe.readings) >= 2, 5.0)
+    assert probe.readings[-1] == pytest.approx(t1300)
+    assert plant.sim.tension_n == pytest.approx(t600)  # the strip did not change
+    _run(plant, ex, lambda: probe.status and probe.status.get('tension_reading_n', '')
+         .startswith('12748'), 5.0)
+    assert float(probe.status['tension_n']) == pytest.approx(t600, abs=0.1)
+    plant.set_parameters([Parameter('tension_reading.override_n', value=0.0)])
+    probe.tension_pub.publish(Float64(data=800 * 9.80665))
+    _run(plant, ex, lambda: probe.readings[-1] == pytest.approx(800 * 9.80665), 5.0)
+    assert plant.sim.tension_n == pytest.approx(800 * 9.80665)
+    assert not plant.set_parameters([Parameter('tension_reading.scale', value=0.0)])[0] \
+        .successful
+    assert not plant.set_parameters([Parameter('tension_reading.period_s', value=1.0)])[0] \
+        .successful  # read-only
+
+
+def test_a_mismatch_that_buckles_the_strip_is_reported_not_a_wrong_limit(graph):
+    """Issue 9: with a per-actuator mismatch the true K_crit came from k_crit_equal of the
+    modified g, which skips its negative eigenvalue (2353 N/m here, for a strip that is
+    statically unstable before any gain)."""
+    plant, probe, ex = graph(**{'mismatch.negative_stiffness_n_per_m':
+                                [0.0, 4000.0, 4000.0, 4000.0, 0.0]})
+    _run(plant, ex, lambda: probe.status is not None and len(probe.gaps) > 10)
+    assert probe.status['k_crit_true_n_per_m'] == 'nan'
+    assert 'no stable gain' in probe.status['_message']
+    assert 'statically unstable' in probe.status['_message']

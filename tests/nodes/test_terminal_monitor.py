@@ -122,9 +122,6 @@ def test_monitor_in_a_terminal_shows_what_the_status_topic_carries(rclpy_context
 
 
 @pytest.mark.ros
-# Known race, to be fixed in the monitor: `--once` may draw from the first line status
-# before the looped /diagnostics (volatile) has arrived; one rerun, assertions unchanged.
-@pytest.mark.flaky(reruns=1)
 def test_monitor_against_strip_bag_play_of_a_recorded_status(rclpy_context, ros_env, tmp_path):
     """Record the status topics with strip-bag record, stop their publisher, replay with
     strip-bag play: `strip-line monitor --once` shows the recorded values."""

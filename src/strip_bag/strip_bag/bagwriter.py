@@ -609,6 +609,83 @@ class SnapshotRing:
         LOG.info('snapshot written: %s', bag.bag_dir)
 
 
+NAMED_RECORDING_CHARS = frozenset('abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ'
+                                  '0123456789_-.')
+
+
+class NamedRecordings:
+    """Recordings an operator starts and stops by name (e.g. a trial on one coil): from
+    :meth:`start` to :meth:`stop` every message also goes to a bag ``<parent>/<name>`` of
+    its own, with the topics and attachments of the session.  One is open at a time.
+
+    Args:
+        parent: folder that receives the named bags (created on the first start).
+        bag_options: keyword arguments of their BagWriter (compression, chunks).
+    """
+
+    def __init__(self, parent, bag_options=None):
+        self.parent = Path(parent)
+        self.bag_options = dict(bag_options or {})
+        self.topics: list[tuple] = []  # (session topic id, name, type, qos)
+        self.attachments: list[tuple] = []
+        self.metadata: list[tuple] = []
+        self.active: BagWriter | None = None
+        self.messages = 0
+        self._ids: dict[int, int] = {}  # session topic id -> id in the named bag
+        self._started_ns = 0
+        self.written: list[Path] = []
+
+    def add_topic(self, topic_id, name, type_name, qos_profiles):
+        self.topics.append((topic_id, name, type_name, list(qos_profiles or [])))
+        if self.active is not None:
+            self._ids[topic_id] = self.active.add_topic(name, type_name, qos_profiles)
+
+    def add_attachment(self, name, data, media_type='application/yaml'):
+        self.attachments.append((name, data, media_type))
+
+    @staticmethod
+    def check_name(name: str) -> str:
+        """The name as a folder name, or ValueError saying what is wrong with it."""
+        if not name or name in ('.', '..') or not set(name) <= NAMED_RECORDING_CHARS:
+            raise ValueError(f'a recording name is a plain folder name of letters, digits, '
+                             f'"_", "-" and ".", not {name!r}')
+        return name
+
+    def start(self, name: str, time_ns: int) -> Path:
+        """Opens ``<parent>/<name>``; ValueError (nothing changed) when one is open, the
+        name is not a plain folder name or the bag exists."""
+        if self.active is not None:
+            raise ValueError(f'the named recording {self.active.bag_dir.name!r} is open: '
+                             'stop it first')
+        folder = self.parent / self.check_name(name)
+        if folder.exists():
+            raise ValueError(f'{folder} exists already; choose another name')
+        self.parent.mkdir(parents=True, exist_ok=True)
+        bag = BagWriter(folder, **self.bag_options)
+        self._ids = {tid: bag.add_topic(n, t, q) for tid, n, t, q in self.topics}
+        for attachment in self.attachments:
+            bag.add_attachment(*attachment)
+        for name_, values in self.metadata:
+            bag.add_metadata(name_, values)
+        bag.custom_data['strip_bag.named_recording'] = name
+        self.active, self.messages, self._started_ns = bag, 0, time_ns
+        return folder
+
+    def add(self, topic_id, log_time_ns, data):
+        if self.active is not None and topic_id in self._ids:
+            self.active.write(self._ids[topic_id], log_time_ns, data)
+            self.messages += 1
+
+    def stop(self, time_ns: int) -> tuple[Path, int, float]:
+        """Closes the open one: (its folder, messages, seconds); ValueError when none is."""
+        if self.active is None:
+            raise ValueError('no named recording is open')
+        bag, self.active = self.active, None
+        bag.close()
+        self.written.append(bag.bag_dir)
+        return bag.bag_dir, self.messages, (time_ns - self._started_ns) * 1e-9
+
+
 class QueuedBagWriter:
     """A BagWriter (the continuous recording; None when it is off) and an optional
     SnapshotRing, driven by their own thread through a bounded queue.
@@ -620,9 +697,11 @@ class QueuedBagWriter:
     """
 
     def __init__(self, bag: BagWriter | None, queue_size=200_000,
-                 snapshot: SnapshotRing | None = None):
+                 snapshot: SnapshotRing | None = None, named: NamedRecordings | None = None):
         self.bag = bag
         self.snapshot = snapshot
+        self.named = named
+        self.named_error: str | None = None
         self.queue = queue.Queue(maxsize=int(queue_size))
         self.received = 0
         self.dropped = 0
@@ -665,6 +744,8 @@ class QueuedBagWriter:
             self._topic_count = topic_id
             if self.snapshot is not None:
                 self.snapshot.add_topic(name, type_name, qos_profiles)
+            if self.named is not None:
+                self.named.add_topic(topic_id, name, type_name, qos_profiles)
             return topic_id
 
     def add_attachment(self, name, data: bytes):
@@ -673,6 +754,27 @@ class QueuedBagWriter:
                 self.bag.add_attachment(name, data)
             if self.snapshot is not None:
                 self.snapshot.add_attachment(name, data)
+            if self.named is not None:
+                self.named.add_attachment(name, data)
+
+    def start_named(self, name: str) -> Path:
+        """Starts the named recording ``name`` (any thread); ValueError with the reason
+        when it cannot (none configured, one open, a bad or taken name), OSError when its
+        bag cannot be created."""
+        if self.named is None:
+            raise ValueError('this recorder has no folder for named recordings')
+        with self._lock:
+            folder = self.named.start(name, time.time_ns())
+            self.named_error = None
+            return folder
+
+    def stop_named(self) -> tuple[Path, int, float]:
+        """Stops the open named recording: (folder, messages, seconds); ValueError when
+        none is open."""
+        if self.named is None:
+            raise ValueError('this recorder has no folder for named recordings')
+        with self._lock:
+            return self.named.stop(time.time_ns())
 
     def trigger_snapshot(self, reason: str, time_ns=None):
         """Asks for a snapshot around now (any thread); False without a snapshot ring."""
@@ -690,6 +792,8 @@ class QueuedBagWriter:
             with self._lock:
                 if self.snapshot is not None:
                     self._feed_snapshot(item)
+                if self.named is not None and self.named.active is not None:
+                    self._feed_named(item)
                 if self.bag is None:
                     if item is not None:
                         self.written += 1
@@ -718,15 +822,20 @@ class QueuedBagWriter:
                     self.snapshot_error = f'snapshot: {exc.strerror or exc}'
 
     def _flush_by_age(self, received_ns, flushes_before):
-        """Also closes the chunk once its oldest message was received half a chunk
-        interval ago: a writer that lags behind on a loaded machine still keeps what a
-        SIGKILL loses within the chunk interval of receive time."""
+        """Also closes the chunk once it spans half a chunk interval of receive time: a
+        writer that lags behind on a loaded machine still keeps what a SIGKILL loses
+        beyond its queue within the chunk interval of receive time.
+
+        The span is measured between the chunk's oldest and newest messages, not against
+        the clock: a writer seconds behind would otherwise close a chunk after every
+        second message (each zstd-compressed on its own, index state kept per chunk until
+        the split closes), write ever slower and never catch up."""
         if self.bag._last_flush != flushes_before:
             self._unflushed_since = None
             return
         if self._unflushed_since is None:
             self._unflushed_since = received_ns
-        elif time.time_ns() - self._unflushed_since >= self.bag.chunk_interval_s * 0.5e9:
+        elif received_ns - self._unflushed_since >= self.bag.chunk_interval_s * 0.5e9:
             self.bag.flush()
             self._unflushed_since = None
 
@@ -746,16 +855,35 @@ class QueuedBagWriter:
             self.snapshot_error = f'snapshot: {exc.strerror or exc}'
             self.snapshot.active = None
 
+    def _feed_named(self, item):
+        try:
+            if item is None:
+                self.named.active.maybe_flush()
+            else:
+                self.named.add(item[0], item[2], item[1])
+        except OSError as exc:
+            self.named_error = f'named recording: {exc.strerror or exc}'
+            LOG.error('%s; it is closed', self.named_error)
+            try:
+                self.named.stop(time.time_ns())
+            except OSError:
+                self.named.active = None
+
     def _fail(self, exc):
         self.error = f'cannot write {self.bag.bag_dir}: {exc.strerror or exc}'
         LOG.error('%s; recording stopped, messages are now discarded', self.error)
 
     def close(self, timeout_s=30.0) -> bool:
-        """Drains the queue, closes the bag (metadata.yaml) and an open snapshot.  True
-        when all went well."""
+        """Drains the queue, closes the bag (metadata.yaml), an open snapshot and an open
+        named recording.  True when all went well."""
         self._stop.set()
         self._thread.join(timeout_s)
         with self._lock:
+            if self.named is not None and self.named.active is not None:
+                try:
+                    self.named.stop(time.time_ns())
+                except OSError as exc:
+                    self.named_error = f'named recording: {exc.strerror or exc}'
             if self.error is None and self.bag is not None:
                 try:
                     self.bag.close()

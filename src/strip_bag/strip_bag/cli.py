@@ -97,6 +97,9 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument('--roll-hz', type=_positive(float), metavar='HZ',
                        help='roll-tone frequency to fit out (default: the plant parameter '
                        'in the recording)')
+    ident.add_argument('--tension-offset', type=float, metavar='N',
+                       help='a known offset of the tension reading [N], held in the fit '
+                       '(default: fitted when the recording has 3 tensions or more, else 0)')
 
     from strip_bag.serve_cli import add_server_parsers
     add_server_parsers(sub, _positive)
@@ -109,7 +112,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def cmd_record(args) -> int:
-    from strip_bag.bagwriter import BagWriter, QueuedBagWriter, SnapshotRing, copy_into_bag
+    from strip_bag.bagwriter import (BagWriter, NamedRecordings, QueuedBagWriter, SnapshotRing,
+                                     copy_into_bag)
     from strip_bag.record import bag_folder
     output = Path(args.output)
     for label, path in (('parameter file', args.params_file), ('scenario', args.scenario)):
@@ -162,10 +166,16 @@ def cmd_record(args) -> int:
             bag.custom_data.update({'strip_bag.' + k: v for k, v in session.items()})
         if ring is not None:
             ring.metadata.append(('strip_bag_session', session))
+        named = NamedRecordings(folder / 'named', bag_options=options)
+        named.metadata.append(('strip_bag_session', session))
+        for label, path, stored in (('parameter file', args.params_file, 'params.yaml'),
+                                    ('scenario', args.scenario, 'scenario.yaml')):
+            if path:
+                named.add_attachment(stored, Path(path).read_bytes())
     except OSError as exc:
         raise UsageError(f'cannot write the bag in {output}: {exc.strerror or exc}') from None
     from strip_bag.record import run
-    return run(QueuedBagWriter(bag, args.queue_size, snapshot=ring), args.topics,
+    return run(QueuedBagWriter(bag, args.queue_size, snapshot=ring, named=named), args.topics,
                args.discovery_period, args.gap_reason)
 
 
@@ -197,7 +207,8 @@ def cmd_identify(args) -> int:
     import json
 
     from strip_bag.identify import identify, summary
-    result = identify(args.bag, args.out, roll_hz=args.roll_hz)
+    result = identify(args.bag, args.out, roll_hz=args.roll_hz,
+                      tension_offset_n=args.tension_offset)
     print(json.dumps(result, indent=1) if args.json else summary(result))
     return 0
 
@@ -228,6 +239,9 @@ def main(argv=None) -> int:
     from strip_bag.bagreader import BagError
     from strip_bag.foxglove_server import ServerConfigError
     args = build_parser().parse_args(argv)
+    if args.command in ('record', 'play', 'live'):
+        from strip_ros_common.dds import join_the_line
+        join_the_line()  # with nothing set, the domain and discovery strip-line uses
     try:
         return COMMANDS[args.command](args)
     except (UsageError, BagError, ServerConfigError) as exc:

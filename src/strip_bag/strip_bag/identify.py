@@ -334,8 +334,17 @@ def read_commissioning(path):
     return data, context
 
 
-def identify(path, out=None, roll_hz=None):
+OFFSET_MIN_TENSIONS = 3
+"""Tensions a recording needs for the tension-reading offset to be fitted (with fewer it
+is held at ``tension_offset_n``, 0 unless given)."""
+
+
+def identify(path, out=None, roll_hz=None, tension_offset_n=None):
     """Identify, write the report (and the calibration when valid); returns the result dict.
+
+    The tension-reading offset is fitted when the recording has g at
+    ``OFFSET_MIN_TENSIONS`` tensions or more and no ``tension_offset_n`` [N] is given (a
+    known offset, then held); else it is held at ``tension_offset_n`` or 0.
 
     Raises BagError (no calibration written, a stale one in ``out`` removed) when the
     recording lacks the excitation or holds a fault during it.
@@ -376,8 +385,11 @@ def identify(path, out=None, roll_hz=None):
         except IdentificationError as exc:
             raise BagError(f'{bag.path}: {exc}') from None
         params = StripParameters(width_m=ctx['width_m'], thickness_m=ctx['thickness_m'])
+        fit_offset = tension_offset_n is None and len(estimates) >= OFFSET_MIN_TENSIONS
         fit = fit_calibration(estimates, params, ctx['k_neg_model_n_per_m'],
-                              source={'bag': ctx['bag'], 'files': ctx['files']})
+                              source={'bag': ctx['bag'], 'files': ctx['files']},
+                              tension_offset_n=tension_offset_n or 0.0,
+                              fit_offset=fit_offset)
     except BagError:
         if stale.exists():
             stale.unlink()
@@ -436,7 +448,13 @@ def identify(path, out=None, roll_hz=None):
         'tensions': tensions, 'modes': modes,
         'fit': {'names': list(fit.names), 'values': [
                     *cal.negative_stiffness_n_per_m, cal.tension_reading_scale,
-                    cal.thickness_scale], 'sigma': sd.tolist(), 'chi2': fit.chi2,
+                    cal.thickness_scale] + ([cal.tension_reading_offset_n] if fit_offset
+                                            else []), 'sigma': sd.tolist(), 'chi2': fit.chi2,
+                'tension_reading_offset': (
+                    'fitted' if fit_offset else
+                    f'held at {cal.tension_reading_offset_n:g} N (' + (
+                        'given' if tension_offset_n is not None else
+                        f'fitted from {OFFSET_MIN_TENSIONS} tensions or more only') + ')'),
                 'residual_rel': fit.residual_rel, 'correlation': fit.correlation.tolist()},
         'calibration_file': str(out / 'calibration.yaml')}
     cal.save(out / 'calibration.yaml')
@@ -532,8 +550,8 @@ def _plots(result, out):
     axes[0].set_xlabel('actuator')
     axes[0].set_ylabel('negative stiffness [N/m]')
     axes[0].legend(fontsize=8)
-    vals = np.array(f['values'][N_CHANNELS:])
-    sig = np.array(f['sigma'][N_CHANNELS:])
+    vals = np.array(f['values'][N_CHANNELS:N_CHANNELS + 2])
+    sig = np.array(f['sigma'][N_CHANNELS:N_CHANNELS + 2])
     axes[1].errorbar([0, 1], vals, yerr=3 * sig, fmt='o')
     axes[1].axhline(1.0, color='k', ls=':')
     axes[1].set_xticks([0, 1])
@@ -597,9 +615,10 @@ def _write_report(result, cal, fit, out, plots):
     f = result['fit']
     lines += ['## Fitted parameters', '', '| parameter | value | sigma |', '|---|---|---|']
     for name, v, s in zip(f['names'], f['values'], f['sigma']):
-        unit = ' N/m' if name.startswith('k_') else ''
+        unit = ' N/m' if name.startswith('k_') else ' N' if name.endswith('_n') else ''
         lines.append(f'| {name} | {v:.5g}{unit} | {s:.2g}{unit} |')
-    lines += ['', f'Reduced chi-square {f["chi2"]:.2f}; largest residual of g '
+    lines += ['', f'Tension-reading offset: {f["tension_reading_offset"]}. Reduced chi-square '
+              f'{f["chi2"]:.2f}; largest residual of g '
               f'{100 * f["residual_rel"]:.2f} % of its largest entry.', '',
               '## Natural frequencies (quiet stretches)', '']
     for m in result['modes']:

@@ -23,7 +23,7 @@ from pathlib import Path
 import rclpy
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import ParameterEvent
+from rcl_interfaces.msg import ParameterDescriptor, ParameterEvent
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import parameter_value_to_python
@@ -36,8 +36,12 @@ from strip_bag import msgdefs
 from strip_bag.bagwriter import INFINITE_DURATION, QueuedBagWriter
 from strip_ros_common import qos as graph_qos
 from strip_ros_common import topics as graph_topics
+from strip_ros_common.commands import OperatorCommands
+from strip_ros_common.status_keys import Recorder as Keys
 
 ALWAYS = ('/diagnostics', '/rosout', '/parameter_events', '/clock')
+MATCH_CHECK_PERIOD_S = 0.05
+"""How often the recorder looks for a newly matched publisher (to tell a waiting plant)."""
 SUBSCRIPTION_DEPTH = 10000
 """Keep-last depth of every subscription: rides out a stall of the recorder process of
 up to 10 s at 1 kHz (a few MB at most) before DDS overwrites unread samples."""
@@ -55,9 +59,12 @@ def known_topics() -> dict:
             graph_topics.FORCE_APPLIED: (joint, stream),
             graph_topics.DISPLACEMENT_TRUE: (joint, stream),
             graph_topics.TENSION: ('std_msgs/msg/Float64', graph_qos.latched()),
+            graph_topics.TENSION_TRUE: ('std_msgs/msg/Float64', graph_qos.latched()),
             graph_topics.COIL: ('std_msgs/msg/Float64MultiArray', graph_qos.latched()),
             graph_topics.DIAGNOSTICS: ('diagnostic_msgs/msg/DiagnosticArray',
-                                       graph_qos.events())}
+                                       graph_qos.events()),
+            graph_topics.OPERATOR_COMMANDS: ('diagnostic_msgs/msg/DiagnosticStatus',
+                                             graph_qos.events(depth=20))}
 
 
 def message_class(type_name: str):
@@ -118,12 +125,23 @@ class Recorder(Node):
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_timer(discovery_period_s, self.discover)
         self.create_timer(1.0, self.publish_diagnostics)
+        self._matched: dict[str, tuple[int, bool]] = {}
+        self._heard: set[int] = set()  # topic ids a message came in on
+        self._subscription_topic_ids: list[int] = []
+        self.create_timer(MATCH_CHECK_PERIOD_S, self._check_matches)
         self.snapshots_requested = 0
         self._levels: dict[str, int] = {}
         if writer.snapshot is not None:
             self.create_subscription(DiagnosticArray, graph_topics.DIAGNOSTICS,
                                      self._watch_faults, graph_qos.events())
             self.create_service(Trigger, '~/snapshot', self._on_snapshot_request)
+        if writer.named is not None:
+            self.declare_parameter('named_recording_name', '', ParameterDescriptor(
+                description='name (a plain folder name) of the next named recording '
+                '~/start_named_recording opens in <bag>/named/; empty: named_<date_time>'))
+            commands = OperatorCommands(self, after=lambda changed: self.publish_diagnostics())
+            commands.trigger('start_named_recording', self._start_named)
+            commands.trigger('stop_named_recording', self._stop_named)
         for name, (type_name, offered) in known_topics().items():
             if self.wanted is None or name in self.wanted:
                 self.subscribe(name, type_name, [offered])
@@ -155,6 +173,23 @@ class Recorder(Node):
         self.diagnostics_pub.publish(msg)
         self.get_logger().warning(status.message)
 
+    def matched_publishers(self) -> dict[str, tuple[int, bool]]:
+        """Recorded topic -> (publishers its subscription has matched (DDS, not the
+        graph), whether a message came in on it)."""
+        counts: dict[str, tuple[int, bool]] = {}
+        for sub, tid in zip(self._raw_subscriptions, self._subscription_topic_ids):
+            n, heard = counts.get(sub.topic_name, (0, False))
+            counts[sub.topic_name] = (n + sub.get_publisher_count(), heard or tid in self._heard)
+        return counts
+
+    def _check_matches(self):
+        """A publisher matched or gone: publish the status at once (a lockstep plant
+        waits for it before its first step)."""
+        counts = self.matched_publishers()
+        if counts != self._matched:
+            self._matched = counts
+            self.publish_diagnostics()
+
     def _watch_faults(self, msg):
         """A status that turns ERROR is a fault: snapshot around it."""
         for st in msg.status:
@@ -165,6 +200,25 @@ class Recorder(Node):
                     and st.name != 'strip_bag: recorder':
                 self.writer.trigger_snapshot(f'{st.name}: {st.message}')
                 self.get_logger().info(f'snapshot: {st.name}: {st.message}')
+
+    def _start_named(self) -> tuple:
+        """~/start_named_recording (operator command): open the named recording."""
+        name = self.get_parameter('named_recording_name').value or time.strftime(
+            'named_%Y-%m-%d_%H-%M-%S')
+        try:
+            folder = self.writer.start_named(name)
+        except (ValueError, OSError) as exc:
+            return False, f'not started: {exc}', False
+        return True, f'named recording {name!r} started in {folder}', True
+
+    def _stop_named(self) -> tuple:
+        """~/stop_named_recording (operator command): close the open named recording."""
+        try:
+            folder, messages, seconds = self.writer.stop_named()
+        except (ValueError, OSError) as exc:
+            return False, f'not stopped: {exc}', False
+        return True, (f'named recording {folder.name!r} stopped: {messages} messages over '
+                      f'{seconds:.1f} s in {folder}'), True
 
     def _on_snapshot_request(self, request, response):
         self.snapshots_requested += 1
@@ -208,9 +262,16 @@ class Recorder(Node):
             return
         self.topic_ids[key] = topic_id
         put = self.writer.put
+        heard = self._heard
+
+        def on_message(data, tid=topic_id):
+            put(tid, data, time.time_ns())
+            if tid not in heard:
+                heard.add(tid)
+
         self._raw_subscriptions.append(self.create_subscription(
-            cls, name, lambda data, tid=topic_id: put(tid, data, time.time_ns()),
-            subscription_qos(offered_qos), raw=True))
+            cls, name, on_message, subscription_qos(offered_qos), raw=True))
+        self._subscription_topic_ids.append(topic_id)
         self.get_logger().info(f'recording {name} [{type_name}]')
 
     # -- parameters in force ------------------------------------------------------------
@@ -270,7 +331,7 @@ class Recorder(Node):
 
     def publish_diagnostics(self):
         w = self.writer
-        status = DiagnosticStatus(name='strip_bag: recorder', hardware_id='strip_bag')
+        status = DiagnosticStatus(name=Keys.NAME, hardware_id=Keys.HARDWARE_ID)
         if w.error:
             status.level, status.message = DiagnosticStatus.ERROR, w.error
             if not self._reported_error:
@@ -278,6 +339,8 @@ class Recorder(Node):
                 self.get_logger().error(f'{w.error}: messages are being discarded')
         elif w.snapshot_error:
             status.level, status.message = DiagnosticStatus.ERROR, w.snapshot_error
+        elif w.named_error:
+            status.level, status.message = DiagnosticStatus.ERROR, w.named_error
         elif w.dropped:
             status.level = DiagnosticStatus.WARN
             status.message = f'{w.dropped} messages dropped (writer queue full)'
@@ -288,13 +351,19 @@ class Recorder(Node):
         else:
             status.level = DiagnosticStatus.OK
             status.message = 'recording' if w.bag is not None else 'snapshots only'
-        values = {'topics': len(self.topic_ids), 'received': w.received,
-                  'written': w.written, 'dropped': w.dropped, 'lost_after_error': w.lost,
+        values = {Keys.TOPICS: len(self.topic_ids), Keys.RECEIVED: w.received,
+                  Keys.WRITTEN: w.written, Keys.DROPPED: w.dropped, 'lost_after_error': w.lost,
                   'queue_depth': w.queue.qsize()}
+        for topic, (n, heard) in sorted(self._matched.items()):
+            values[Keys.PUBLISHERS_PREFIX + topic] = n
+            values[Keys.HEARD_PREFIX + topic] = str(heard).lower()
         if w.bag is not None:
             values.update({'bag': str(w.bag.bag_dir), 'file': w.bag.files[-1]['path'],
                            'splits': len(w.bag.files), 'deleted_splits': len(w.bag.deleted),
                            'bytes': w.bag.bytes_written})
+        if w.named is not None:
+            values[Keys.NAMED_RECORDING] = (str(w.named.active.bag_dir)
+                                            if w.named.active is not None else 'none')
         if w.snapshot is not None:
             values.update({'snapshots': len(w.snapshot.written),
                            'snapshot_open': w.snapshot.active is not None,
@@ -340,6 +409,9 @@ def run(writer: QueuedBagWriter, topics, discovery_period_s, gap_reason=None) ->
     if writer.snapshot is not None:
         print(f'strip-bag: {len(writer.snapshot.written)} snapshot(s) in '
               f'{writer.snapshot.parent}', file=sys.stderr)
+    if writer.named is not None and writer.named.written:
+        print(f'strip-bag: {len(writer.named.written)} named recording(s) in '
+              f'{writer.named.parent}', file=sys.stderr)
     if not ok:
         print(f'strip-bag: error: {writer.error or writer.snapshot_error}', file=sys.stderr)
         return 1

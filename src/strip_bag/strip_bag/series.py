@@ -15,8 +15,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from strip_bag.bagreader import Exclude, FileContents, iter_bag, read_summary
+from strip_ros_common import topics
 
-NOT_ANALYSED = ('/clock', '/rosout', '/strip/force_applied')
+NOT_ANALYSED = (topics.CLOCK, '/rosout', topics.FORCE_APPLIED)
 
 _U32 = struct.Struct('<I')
 _TIME = struct.Struct('<iI')
@@ -132,9 +133,9 @@ def load_recording(bag, progress=None) -> Recording:
     skip = set(NOT_ANALYSED)
     summaries = [read_summary(f) for f in bag.files]
     if all(s is not None for s in summaries) and any(
-            c.topic == '/strip/displacement_true' for s in summaries
+            c.topic == topics.DISPLACEMENT_TRUE for s in summaries
             for c in s.channels.values()):
-        skip.add('/strip/gaps')  # the truth is there: the gaps are not needed
+        skip.add(topics.GAPS)  # the truth is there: the gaps are not needed
     for m in iter_bag(bag, topics=Exclude(skip), reports=rec.reports, contents=contents):
         rec.counts[m.topic] += 1
         if progress is not None:

@@ -34,22 +34,27 @@ from strip_model.controller_schema import CONTROLLER_SCHEMA
 from strip_model.plant_schema import PLANT_SCHEMA
 from strip_model.scenario_schema import SCENARIO_SCHEMA
 from strip_model.scheduler_schema import SCHEDULER_SCHEMA
+from strip_model.status_schema import STATUS_SCHEMA
 from strip_model.schema import ParameterError
 
 CLOCKS = ('lockstep', 'realtime')
 ARRANGEMENTS = ('single', 'per_channel')
 ON_EXIT = ('stop', 'continue')
+ON_EXIT_NON_CRITICAL = ('restart', 'continue', 'stop')
 NODE_KINDS = ('strip_sim', 'strip_ppf_controller', 'gain_scheduler', 'strip_scenario',
               'strip_status', 'strip_opcua')
 SCHEMAS = {'strip_sim': PLANT_SCHEMA, 'strip_ppf_controller': CONTROLLER_SCHEMA,
-           'gain_scheduler': SCHEDULER_SCHEMA, 'strip_scenario': SCENARIO_SCHEMA}
+           'gain_scheduler': SCHEDULER_SCHEMA, 'strip_scenario': SCENARIO_SCHEMA,
+           'strip_status': STATUS_SCHEMA}
 """The parameter schema of each node kind (strip_model.*_schema); a kind without one is
 passed through unchecked."""
 ROS_PARAMETERS = ('use_sim_time',)
 """Parameters every rclpy node declares itself."""
 TENSION_SOURCES = ('scenario', 'opcua')
-NON_CRITICAL = ('strip_opcua',)
-"""Processes off the control path: their exit is reported, the line goes on."""
+NON_CRITICAL = ('strip_status', 'strip_opcua')
+"""Node kinds off the control path (process class non-critical, like the recorder and
+the Foxglove server): when one dies it is restarted with a back-off (line.on_node_exit),
+the line goes on."""
 LINE_KEYS = {
     'clock': (str, CLOCKS),
     'controllers': (str, ARRANGEMENTS),
@@ -63,7 +68,9 @@ LINE_KEYS = {
     'status_period_s': (float, (0.1, 60.0)),
     'startup_timeout_s': (float, (1.0, 600.0)),
     'stop_timeout_s': (float, (0.1, 60.0)),
-    'on_node_exit': (str, ON_EXIT),
+    'on_node_exit': ((str, dict), ON_EXIT),
+    'restart_delay_s': (float, (0.0, 600.0)),
+    'restart_delay_max_s': (float, (0.0, 3600.0)),
     'channels': (list, None),
     'fifo_priority': (int, None),
     'foxglove': (bool, None),
@@ -74,6 +81,21 @@ LINE_KEYS = {
     'foxglove_parameters': (bool, None),
     'foxglove_tls_cert': (str, None),
     'foxglove_tls_key': (str, None),
+    'recording': (dict, None),
+    'ros_domain_id': (int, None),
+    'discovery_range': (str, ('off', 'localhost', 'subnet', 'system_default')),
+    'static_peers': (list, None),
+}
+RECORDING_KEYS = {  # line.recording: what strip-bag record is told (docs/recording.md)
+    'continuous': (bool, None),
+    'split_duration_s': (float, (0.0, 1e7)),
+    'split_size_mb': (float, (0.0, 1e7)),
+    'keep_gb': (float, (0.0, 1e6)),
+    'keep_hours': (float, (0.0, 1e6)),
+    'snapshot': (bool, None),
+    'snapshot_before_s': (float, (0.0, 3600.0)),
+    'snapshot_after_s': (float, (0.0, 3600.0)),
+    'min_free_mb': (float, (0.0, 1e6)),
 }
 
 
@@ -186,6 +208,19 @@ def validate(cfg: dict, source: str) -> None:
                     or not math.isfinite(value) or not allowed[0] <= value <= allowed[1]:
                 raise ConfigError(f'{source}: line.{key} must be a number in '
                                   f'[{allowed[0]:g}, {allowed[1]:g}], got {value!r}')
+        elif key == 'on_node_exit':
+            on_node_exit_policy(value, source)
+        elif key == 'recording':
+            _validate_recording(value, source)
+        elif key == 'ros_domain_id':
+            if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 232:
+                raise ConfigError(f'{source}: line.ros_domain_id must be an integer 0-232 '
+                                  f'(Fast DDS maps 0-232 to UDP ports), got {value!r}')
+        elif key == 'static_peers':
+            if not isinstance(value, list) or not all(isinstance(v, str) and v.strip()
+                                                      for v in value):
+                raise ConfigError(f'{source}: line.static_peers must be a list of host '
+                                  f'names or addresses, got {value!r}')
         elif key == 'fifo_priority':
             if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 99:
                 raise ConfigError(f'{source}: line.fifo_priority must be an integer 0-99 '
@@ -252,6 +287,52 @@ def _typed(kind: str, params: dict) -> dict:
     return out
 
 
+def _validate_recording(rec, source: str) -> None:
+    if not isinstance(rec, dict):
+        raise ConfigError(f'{source}: line.recording must be a mapping, got {rec!r}')
+    for key, value in rec.items():
+        if key not in RECORDING_KEYS:
+            raise ConfigError(f'{source}: unknown line.recording.{key} (allowed: '
+                              f'{sorted(RECORDING_KEYS)})')
+        kind, bounds = RECORDING_KEYS[key]
+        if kind is bool:
+            if not isinstance(value, bool):
+                raise ConfigError(f'{source}: line.recording.{key} must be true or false, '
+                                  f'got {value!r}')
+        elif isinstance(value, bool) or not isinstance(value, (int, float)) \
+                or not math.isfinite(value) or not bounds[0] <= value <= bounds[1]:
+            raise ConfigError(f'{source}: line.recording.{key} must be a number in '
+                              f'[{bounds[0]:g}, {bounds[1]:g}], got {value!r}')
+    if rec.get('continuous', True) is False and not rec.get('snapshot', False):
+        raise ConfigError(f'{source}: line.recording has continuous: false and no snapshot: '
+                          'nothing would be recorded (use record: false or --no-record)')
+
+
+def on_node_exit_policy(value, source: str = 'line') -> dict:
+    """line.on_node_exit as {'critical': stop|continue, 'non_critical': restart|continue|stop}.
+
+    A plain string is the policy of the critical processes (the form before process
+    classes); the non-critical ones then restart.
+    """
+    policy = {'critical': 'stop', 'non_critical': 'restart'}
+    if isinstance(value, str):
+        value = {'critical': value}
+    if not isinstance(value, dict):
+        raise ConfigError(f'{source}: line.on_node_exit must be stop|continue or a mapping '
+                          f'critical: stop|continue, non_critical: restart|continue|stop; '
+                          f'got {value!r}')
+    allowed = {'critical': ON_EXIT, 'non_critical': ON_EXIT_NON_CRITICAL}
+    for cls, action in value.items():
+        if cls not in allowed:
+            raise ConfigError(f'{source}: unknown process class line.on_node_exit.{cls} '
+                              f'(classes: critical, non_critical)')
+        if action not in allowed[cls]:
+            raise ConfigError(f'{source}: line.on_node_exit.{cls} must be one of '
+                              f'{allowed[cls]}, got {action!r}')
+        policy[cls] = action
+    return policy
+
+
 def node_specs(cfg: dict, clock: str, scenario_file: str) -> list[NodeSpec]:
     """The processes of the line, in start order (plant, controllers, scheduler, scenario)."""
     line = cfg['line']
@@ -292,7 +373,8 @@ def node_specs(cfg: dict, clock: str, scenario_file: str) -> list[NodeSpec]:
                    tension_source=line.get('tension_source', 'scenario'),
                    controller_nodes=['/' + n for n in names],
                    scheduler_node='/gain_scheduler' if line.get('scheduler', True) else '',
-                   status_node='/strip_status' if line.get('status', True) else '')
+                   status_node='/strip_status' if line.get('status', True) else '',
+                   recorder_node='/strip_bag_recorder' if line.get('record', True) else '')
         for key in ('tension_min_n', 'tension_max_n'):  # SetStripData: the scheduler's range
             if key in sched_p:
                 opc.setdefault(key, sched_p[key])

@@ -2,7 +2,8 @@
 
 It is `strip-bag live` in its own process (not on the control path): line options and
 configuration keys map to its command line.  It is optional: if it cannot start (port
-taken, bad certificate) or dies, the launcher says so and the line runs on.
+taken, bad certificate) or dies, the launcher says so, the line runs on, and the server is
+restarted with a back-off (a non-critical process, process.RestartPolicy).
 """
 
 from __future__ import annotations

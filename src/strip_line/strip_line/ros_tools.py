@@ -31,6 +31,10 @@ class ToolError(Exception):
     """Unknown node or topic, no answer, bad value: one line, exit 2."""
 
 
+CONFIG_HELP = ('line configuration whose line.ros_domain_id and discovery to use (default: '
+               'the packaged one; ROS_DOMAIN_ID etc. in the environment win)')
+
+
 def add_parsers(sub) -> None:
     param = sub.add_parser('param', help='list, get, set or dump the parameters of a node '
                            '(standard parameter services, like ros2 param)')
@@ -49,6 +53,7 @@ def add_parsers(sub) -> None:
     for p in (lst, get, st, dump):
         p.add_argument('--timeout', type=float, default=5.0, metavar='S',
                        help='wait this long for the node (default 5 s)')
+        p.add_argument('--config', help=CONFIG_HELP)
 
     echo = sub.add_parser('echo', help='print the messages of a topic, decoded (like ros2 '
                           'topic echo)')
@@ -60,6 +65,7 @@ def add_parsers(sub) -> None:
     echo.add_argument('--once', action='store_true', help='print one message and exit')
     echo.add_argument('--timeout', type=float, default=10.0, metavar='S',
                       help='wait this long for the topic to appear (default 10 s)')
+    echo.add_argument('--config', help=CONFIG_HELP)
 
 
 class _Session:

@@ -151,6 +151,9 @@ def run(args) -> int:
     if not args.rate > 0:
         print('strip-line: error: --rate must be > 0', file=sys.stderr)
         return 2
+    if not args.diagnostics_wait >= 0:
+        print('strip-line: error: --diagnostics-wait must be >= 0', file=sys.stderr)
+        return 2
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     node = rclpy.create_node(f'_strip_line_monitor_{id(ctx) % 100000}', context=ctx,
@@ -176,7 +179,11 @@ def run(args) -> int:
             end = time.monotonic() + args.timeout
             while state['at'] is None and time.monotonic() < end:
                 executor.spin_once(timeout_sec=0.1)
-            executor.spin_once(timeout_sec=0.3)  # the diagnostics of the same moment
+            # /diagnostics is volatile and slower than the line status: wait for the
+            # first array of it too, or a view would miss the faults of the moment.
+            end = min(end, time.monotonic() + args.diagnostics_wait)
+            while state['at'] is not None and not state['diag'] and time.monotonic() < end:
+                executor.spin_once(timeout_sec=0.1)
             console.print(view())
             return 0 if state['at'] is not None else 1
         period = 1.0 / args.rate

@@ -70,6 +70,7 @@ class ModelCalibration:
     negative_stiffness_sigma_n_per_m: tuple = ()
     tension_reading_scale_sigma: float = 0.0
     thickness_scale_sigma: float = 0.0
+    tension_reading_offset_sigma_n: float = 0.0  # 0: the offset was given, not fitted
     nominal: dict = field(default_factory=dict)
     source: dict = field(default_factory=dict)
     checks: list = field(default_factory=list)
@@ -94,6 +95,7 @@ class ModelCalibration:
         _finite('thickness_scale', self.thickness_scale, 0.5, 2.0)
         _finite('tension_reading_scale_sigma', self.tension_reading_scale_sigma, 0.0)
         _finite('thickness_scale_sigma', self.thickness_scale_sigma, 0.0)
+        _finite('tension_reading_offset_sigma_n [N]', self.tension_reading_offset_sigma_n, 0.0)
 
     @property
     def n_actuators(self) -> int:

@@ -31,7 +31,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .controller_schema import CONTROLLER_SCHEMA
+from .controller_schema import (CONTROLLER_SCHEMA, DEFAULT_TONE_PATH_GAIN_M_PER_N,
+                                DEFAULT_TONE_PATH_PHASE_RAD)
 from .schema import check_number
 
 PPF_FORMS = ('dc_matched', 'zoh', 'impulse_invariant', 'paper_eq65')
@@ -201,6 +202,13 @@ class ChannelController:
 
     ``tone``: settings of a roll-tone rejector (:class:`ToneRejector`) whose force is
     added to the PPF force; its frequency follows :meth:`set_tone_frequency`.
+
+    Operator modes (:meth:`set_vibration`, :meth:`set_flatness`), bumpless both ways:
+    vibration control off ramps the PPF (and tone) share of the force linearly to zero
+    over ``ramp_s`` while the filter keeps running, so switching on ramps it back in
+    phase with the strip; flatness control off stops the integrator and ramps its force
+    linearly to zero, on integrates again from the force it has.  :meth:`reset` keeps
+    the modes (they are the operator's, not the filter's state).
     """
 
     def __init__(self, settings: ChannelSettings | None = None,
@@ -210,6 +218,11 @@ class ChannelController:
         self._by_dt: dict = {}  # interval [s] as given -> coefficients (fast path)
         self.restarts = 0
         self.tone = ToneRejector(tone) if tone is not None else None
+        self.vibration_on = True
+        self.flatness_on = True
+        self.ppf_weight = 1.0  # share of the PPF (+ tone) force applied, 0..1
+        self._ppf_ramp_s = 0.0
+        self._release_n_per_s = 0.0  # rate the integrator force goes to 0 when off
         self.reset()
 
     def reset(self) -> None:
@@ -217,6 +230,7 @@ class ChannelController:
         self.restart_filter()  # also zeroes the transfer offset
         self.integrator_n = 0.0
         self.force_n = 0.0
+        self._u_ppf = 0.0
         self.saturated = False
         self._last_error = 0.0
         if getattr(self, 'tone', None) is not None:
@@ -230,6 +244,34 @@ class ChannelController:
         self.offset_n = 0.0
         if getattr(self, 'tone', None) is not None:
             self.tone.restart_washout()
+
+    def set_vibration(self, on: bool, ramp_s: float = 0.0) -> bool:
+        """Vibration (PPF + tone) control on/off; the PPF share of the force moves
+        linearly to 1 or 0 within ``ramp_s`` [s] of samples (0: at the next sample).
+        Returns whether the mode changed."""
+        ramp_s = check_number('mode ramp_s [s]', ramp_s, 0.0, 10.0)
+        changed = bool(on) != self.vibration_on
+        self.vibration_on = bool(on)
+        self._ppf_ramp_s = ramp_s
+        return changed
+
+    def set_flatness(self, on: bool, ramp_s: float = 0.0) -> bool:
+        """Flatness (integral) control on/off.  Off: the integrator stops and its force
+        goes linearly to zero within ``ramp_s`` [s]; on: it integrates again from the
+        force it has.  Returns whether the mode changed."""
+        ramp_s = check_number('mode ramp_s [s]', ramp_s, 0.0, 10.0)
+        changed = bool(on) != self.flatness_on
+        self.flatness_on = bool(on)
+        if not on:
+            self._release_n_per_s = abs(self.integrator_n) / ramp_s if ramp_s > 0 \
+                else math.inf
+        return changed
+
+    @property
+    def ppf_force_n(self) -> float:
+        """The PPF (+ tone, + transfer offset) part of the last force [N], after the
+        mode weight and before saturation."""
+        return self._u_ppf
 
     def set_tone_frequency(self, frequency_hz) -> float:
         """Tone frequency [Hz] for the rejector (0 / None: unknown); ValueError if bad."""
@@ -321,8 +363,20 @@ class ChannelController:
             delta = -s.k_int * dt_int * error
         self._last_error = error
         if self.tone is not None:  # roll-tone rejection: its amplitude holds in saturation
-            u_ppf += self.tone.step(w, dt, hold=self.saturated)
+            u_ppf += self.tone.step(w, dt, hold=self.saturated or not self.vibration_on)
+        target = 1.0 if self.vibration_on else 0.0
+        if self.ppf_weight != target:
+            move = dt / self._ppf_ramp_s if self._ppf_ramp_s > 0 else 1.0
+            self.ppf_weight = min(self.ppf_weight + move, 1.0) if target > self.ppf_weight \
+                else max(self.ppf_weight - move, 0.0)
+        u_ppf *= self.ppf_weight
+        self._u_ppf = u_ppf
         limit = s.force_limit_n
+        if not self.flatness_on:  # integrator stopped, its force released
+            delta = 0.0
+            release = self._release_n_per_s * dt
+            self.integrator_n = 0.0 if release >= abs(self.integrator_n) else \
+                self.integrator_n - math.copysign(release, self.integrator_n)
         trial = u_ppf + self.integrator_n + delta
         if not (abs(trial) > limit and delta * trial > 0):
             self.integrator_n = min(max(self.integrator_n + delta, -limit), limit)
@@ -370,8 +424,8 @@ class ToneSettings:
     rate_per_s: float = 0.5
     washout_hz: float = 0.5
     force_limit_n: float = 60.0
-    default_gain_m_per_n: float = 2.5e-4
-    default_phase_rad: float = -0.7
+    default_gain_m_per_n: float = DEFAULT_TONE_PATH_GAIN_M_PER_N
+    default_phase_rad: float = DEFAULT_TONE_PATH_PHASE_RAD
     path_freqs_hz: tuple = ()
     path_gain_m_per_n: tuple = ()
     path_phase_rad: tuple = ()
@@ -387,9 +441,10 @@ class ToneSettings:
     def validate(self) -> None:
         if not isinstance(self.enabled, bool):
             raise ValueError(f'tone enabled must be true or false, got {self.enabled!r}')
-        check_number('tone rate_per_s [1/s]', self.rate_per_s, 0.0, 100.0, low_open=True)
-        check_number('tone washout_hz [Hz]', self.washout_hz, 0.0, 10.0, low_open=True)
-        check_number('tone force_limit_n [N]', self.force_limit_n, 0.0, 1e4)
+        CONTROLLER_SCHEMA.check('tone.rate_per_s', self.rate_per_s, 'tone rate_per_s')
+        CONTROLLER_SCHEMA.check('tone.washout_hz', self.washout_hz, 'tone washout_hz')
+        CONTROLLER_SCHEMA.check('tone.force_limit_n', self.force_limit_n,
+                                'tone force_limit_n')
         check_number('tone default_gain_m_per_n [m/N]', self.default_gain_m_per_n, 0.0, 1.0,
                    low_open=True)
         check_number('tone default_phase_rad', self.default_phase_rad, -math.pi, math.pi)

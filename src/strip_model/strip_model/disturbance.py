@@ -128,7 +128,7 @@ class BandLimitedNoise:
                  seed: int = 0, block: int = 4096):
         nyq = 0.5 * sample_rate_hz
         if not (0 < low_hz < high_hz < nyq):
-            raise ValueError(f'air-knife band must satisfy 0 < low < high < {nyq:g} Hz, '
+            raise ValueError(f'noise band must satisfy 0 < low < high < {nyq:g} Hz, '
                              f'got {low_hz!r}..{high_hz!r}')
         self.sos = sig.butter(order, [low_hz, high_hz], btype='bandpass', fs=sample_rate_hz,
                               output='sos')
@@ -138,6 +138,25 @@ class BandLimitedNoise:
         self.zi = sig.sosfilt_zi(self.sos) * 0.0
         self.block = block
         self._buf = np.empty(0)
+        self._i = 0
+
+    def take(self, n: int) -> np.ndarray:
+        """The next n samples at once (the same values as n calls of :meth:`next`)."""
+        out = np.empty(int(n))
+        done = 0
+        while done < n:
+            if self._i >= self._buf.size:
+                self._refill()
+            m = min(n - done, self._buf.size - self._i)
+            out[done:done + m] = self._buf[self._i:self._i + m]
+            self._i += m
+            done += m
+        return out
+
+    def _refill(self) -> None:
+        white = self.rng.standard_normal(self.block)
+        self._buf, self.zi = sig.sosfilt(self.sos, white, zi=self.zi)
+        self._buf *= self.gain
         self._i = 0
 
     def next(self) -> float:

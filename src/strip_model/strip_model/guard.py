@@ -14,6 +14,14 @@ import numpy as np
 
 from .scheduler_schema import SCHEDULER_SCHEMA
 
+SUSTAINED_GROWTH = 0.25
+"""The last window's growth (log of its peak ratio) must be at least this fraction of
+the largest in the span.  A step, such as a 1 mm crossbow appearing under the tone
+rejection, comes from the noise level (window peaks of 0.2-1 um): its onset window
+grows x100-400, the next x1.2-2, 0.03-0.13 of it; an exponential divergence keeps its
+rate, 0.40-1.0 (also when it oscillates through the integral loop at about 1.4 Hz), at
+1.02-1.3 K_crit and in the electromagnet plant (docs/scheduler.md, Instability guard)."""
+
 
 @dataclass(frozen=True)
 class GuardSettings:
@@ -70,10 +78,12 @@ class InstabilityGuard:
     slow oscillation of the integral loop); it trips when, over the last
     ``growth_windows`` intervals, that peak grew in each interval by at least
     ``min_window_growth``, by ``growth_factor`` in total,
-    without slowing down (last ratio >= first ratio^0.8 and last step >= 1.2 x first
-    step: an exponential keeps its rate and its steps grow, a ramp such as a crossbow
-    appearing keeps its steps and a step response slows), and its size exceeds
-    ``floor_m``.  Independently, any |w| above ``excursion_limit_m`` trips at once.
+    without slowing down (last ratio >= first ratio^0.8, last ratio >= the largest
+    ratio^SUSTAINED_GROWTH and last step >= 1.2 x first step: an exponential keeps its
+    rate and its steps grow, a ramp such as a crossbow appearing keeps its steps, and a
+    step response slows, also when its first windows were still at the noise level), and
+    its size exceeds ``floor_m``.  Independently, any |w| above ``excursion_limit_m``
+    trips at once.
     """
 
     settings: GuardSettings = field(default_factory=GuardSettings)
@@ -147,7 +157,9 @@ class InstabilityGuard:
         with np.errstate(divide='ignore', invalid='ignore'):
             ratios = size[1:] / size[:-1]
             total = size[-1] / size[0]
-            steady = np.log(ratios[-1]) >= 0.8 * np.log(ratios[0])
+            growth = np.log(ratios)
+            steady = (growth[-1] >= 0.8 * growth[0]) & \
+                (growth[-1] >= SUSTAINED_GROWTH * growth.max(axis=0))
         steps = np.diff(size, axis=0)
         accelerating = steps[-1] >= 1.2 * steps[0]  # a ramp's steps stay equal
         hit = np.all(ratios >= s.min_window_growth, axis=0) & \
@@ -167,3 +179,77 @@ class InstabilityGuard:
         self.trip = GuardTrip(reason=reason, channel=ch + 1, time_s=float(t_s),
                               level_m=float(level))
         return self.trip
+
+    def update_block(self, w_m, t_s) -> GuardTrip | None:
+        """Feed a block of samples (rows of w [m] at increasing times t [s]) at once: the
+        same result as :meth:`update` sample by sample (the two low-pass stages as
+        filters over the block), much cheaper.  Returns the trip a sample latches."""
+        w = np.asarray(w_m, dtype=float)
+        t = np.asarray(t_s, dtype=float)
+        n = len(t)
+        if n == 0:
+            return None
+        if self.trip is not None:
+            if self._last_t is not None and t[0] < self._last_t:
+                self.restart()
+            self._last_t = float(t[-1])
+            if self._window_start is None:
+                self._window_start = float(t[0])
+            return None
+        if (self._stage1 is None or n < 3 or not np.isfinite(w).all()
+                or (self._last_t is not None and t[0] < self._last_t)
+                or np.any(np.diff(t) <= 0)):
+            for i in range(n):
+                trip = self.update(w[i], t[i])
+                if trip is not None:
+                    for j in range(i + 1, n):
+                        self.update(w[j], t[j])
+                    return trip
+            return None
+        from scipy.signal import lfilter
+        s = self.settings
+        over = np.flatnonzero(np.any(np.abs(w) > s.excursion_limit_m, axis=1))
+        end = int(over[0]) if over.size else n  # samples before an excursion filter on
+        trip = None
+        if end:
+            a = 1.0 - np.exp(-np.maximum(np.diff(np.r_[self._filter_t, t[:end]]), 0.0)
+                             / s.smoothing_s)
+            if np.ptp(a) <= 1e-9 * a[0]:
+                a0 = float(a[0])
+                den = [1.0, -(1.0 - a0)]
+                st1, _ = lfilter([a0], den, w[:end], axis=0, zi=((1.0 - a0) * self._stage1)[None])
+                st2, _ = lfilter([a0], den, st1, axis=0, zi=((1.0 - a0) * self._stage2)[None])
+            else:  # uneven intervals: the recursion itself
+                st1 = np.empty((end, w.shape[1]))
+                st2 = np.empty((end, w.shape[1]))
+                p1, p2 = self._stage1.copy(), self._stage2.copy()
+                for i in range(end):
+                    p1 = p1 + a[i] * (w[i] - p1)
+                    p2 = p2 + a[i] * (p1 - p2)
+                    st1[i], st2[i] = p1, p2
+            mag = np.abs(st2)
+            start = 0
+            while start < end:
+                due = np.flatnonzero(t[start:end] - self._window_start >= s.window_s)
+                stop = start + int(due[0]) + 1 if due.size else end
+                np.maximum(self._peak, mag[start:stop].max(axis=0), out=self._peak)
+                if not due.size:
+                    break
+                i = stop - 1
+                self._peaks.append(self._peak.copy())
+                self._signs.append(np.sign(st2[i]))
+                self._peak[:] = 0.0
+                self._window_start = float(t[i])
+                self._last_t = self._filter_t = float(t[i])
+                self._stage1, self._stage2 = st1[i].copy(), st2[i].copy()
+                trip = self._check_drift(float(t[i]))
+                if trip is not None:
+                    self._last_t = float(t[-1])
+                    return trip
+                start = stop
+            self._stage1, self._stage2 = st1[end - 1].copy(), st2[end - 1].copy()
+            self._filter_t = self._last_t = float(t[end - 1])
+        if end < n:
+            trip = self.update(w[end], t[end])
+            self._last_t = float(t[-1])
+        return trip

@@ -523,14 +523,21 @@ def model_dc_gain(params: StripParameters, reading_n: float, k_neg, tension_scal
     return with_negative_stiffness(g, k_neg)
 
 
+OFFSET_LIMIT_N = 1.0e4
+"""Largest tension-reading offset a fit may find [N] (the calibration file's range)."""
+
+
 def fit_calibration(estimates: list[GainEstimate], params: StripParameters,
                     k_neg_model, source: dict | None = None,
-                    tension_offset_n: float = 0.0) -> CalibrationFit:
+                    tension_offset_n: float = 0.0, fit_offset: bool = False) -> CalibrationFit:
     """Fit k_j (per actuator), the tension-reading scale and the thickness scale to the
     measured g at every tension (weighted least squares on the independent entries of
     the symmetric g; covariance from the Jacobian, scaled by the reduced chi-square
     when it exceeds 1).  ``params`` is the nominal strip (the coil as the line knows it),
-    ``k_neg_model`` the negative stiffness the nominal model assumed [N/m].
+    ``k_neg_model`` the negative stiffness the nominal model assumed [N/m].  The
+    tension-reading offset [N] is held at ``tension_offset_n``, or fitted with
+    ``fit_offset`` (g at two tensions at least; strip-bag identify asks for three), its
+    uncertainty then in the calibration's ``tension_reading_offset_sigma_n``.
     """
     from scipy.optimize import least_squares
     n = params.n_actuators
@@ -544,25 +551,36 @@ def fit_calibration(estimates: list[GainEstimate], params: StripParameters,
         chol = np.linalg.cholesky(cov + 1e-12 * np.diag(np.diag(cov)))
         meas.append((e.tension_reading_n, e.g_sym[iu], np.linalg.inv(chol)))
     n_data = sum(m[1].size for m in meas)
+    if fit_offset and len({round(m[0]) for m in meas}) < 2:
+        raise IdentificationError('the tension-reading offset needs g at two tensions at '
+                                  'least (it is the scale at one)')
     names = tuple(f'k_{j + 1}' for j in range(n)) + ('tension_reading_scale',
                                                      'thickness_scale')
+    if fit_offset:
+        names += ('tension_reading_offset_n',)
 
     cache: dict = {}
+    # the offset enters as a fraction of the mean reading (steps and scale like s's)
+    t_ref = float(np.mean([m[0] for m in meas]))
 
     def residual(theta):
         k, s, r = theta[:n], theta[n], theta[n + 1]
+        o = theta[n + 2] * t_ref if fit_offset else tension_offset_n
         out = []
         for t, g, whiten in meas:
-            gm = model_dc_gain(params, t, k, s, r, tension_offset_n, cache)[iu]
+            gm = model_dc_gain(params, t, k, s, r, o, cache)[iu]
             out.append(whiten @ (g - gm))
         return np.concatenate(out)
 
-    x0 = np.concatenate([k0, [1.0, 1.0]])
-    lower = np.concatenate([np.full(n, -5e3), [0.5, 0.5]])
-    upper = np.concatenate([np.full(n, 2e4), [2.0, 2.0]])
+    extra = [float(tension_offset_n) / t_ref] if fit_offset else []
+    bound = [OFFSET_LIMIT_N / t_ref] * len(extra)
+    x0 = np.concatenate([k0, [1.0, 1.0], extra])
+    lower = np.concatenate([np.full(n, -5e3), [0.5, 0.5], np.negative(bound)])
+    upper = np.concatenate([np.full(n, 2e4), [2.0, 2.0], bound])
     try:
         sol = least_squares(residual, x0, bounds=(lower, upper),
-                            x_scale=np.concatenate([np.full(n, 100.0), [0.01, 0.01]]),
+                            x_scale=np.concatenate([np.full(n, 100.0), [0.01, 0.01],
+                                                    [0.01] * len(extra)]),
                             diff_step=1e-5, xtol=1e-10, ftol=1e-10)
     except ValueError as exc:  # the model buckles for some trial parameters
         raise IdentificationError(f'the model fit failed: {exc}') from None
@@ -570,9 +588,15 @@ def fit_calibration(estimates: list[GainEstimate], params: StripParameters,
     chi2 = float(sol.fun @ sol.fun) / dof
     jac = sol.jac
     cov = np.linalg.pinv(jac.T @ jac) * max(1.0, chi2)
+    if fit_offset:  # back to N
+        to_n = np.ones(x0.size)
+        to_n[n + 2] = t_ref
+        cov = cov * np.outer(to_n, to_n)
     sd = np.sqrt(np.diag(cov))
     corr = cov / np.outer(sd, sd)
     k, s, r = sol.x[:n], float(sol.x[n]), float(sol.x[n + 1])
+    if fit_offset:
+        tension_offset_n = float(sol.x[n + 2]) * t_ref
     worst = 0.0
     checks = []
     for e in estimates:
@@ -591,6 +615,7 @@ def fit_calibration(estimates: list[GainEstimate], params: StripParameters,
         thickness_scale=r,
         negative_stiffness_sigma_n_per_m=tuple(float(v) for v in sd[:n]),
         tension_reading_scale_sigma=float(sd[n]), thickness_scale_sigma=float(sd[n + 1]),
+        tension_reading_offset_sigma_n=float(sd[n + 2]) if fit_offset else 0.0,
         nominal={'width_m': params.width_m, 'thickness_m': params.thickness_m,
                  'negative_stiffness_n_per_m': [float(v) for v in k0],
                  'actuator_offsets_m': list(params.actuator_offsets_m)},
@@ -649,7 +674,9 @@ class CommissioningPlan:
         """The plan as a strip-line scenario mapping (strip_line.scenario).
 
         Start parameters: PPF and flatness off at the controllers, the gain scheduler at
-        its lowest margin (0.01: 1 % of the model's limit; its guard keeps watching),
+        its lowest margin (0.01: 1 % of the model's limit; its guard keeps watching) on
+        the paper's gain-only schedule (``tuning: paper``: no filter, tone rejection or
+        path tables sent to the controllers while the model is measured),
         the plant's test-force edges; ``ambient_air_knife`` turns the simulated air knife
         on (the excitation the quiet stretches need to show the modes; a real line has
         its own).
@@ -660,7 +687,9 @@ class CommissioningPlan:
             plant['air_knife.enabled'] = True
         start = {'strip_sim': plant,
                  'strip_ppf_controller': {'k_ppf': 0.0, 'k_int': 0.0},
-                 'gain_scheduler': {'margin': 0.01}}
+                 # the model is what commissioning measures: no model-based tension check
+                 'gain_scheduler': {'margin': 0.01, 'tuning': 'paper',
+                                    'tension_check.enabled': False}}
         events = [{'at_s': 0.0, 'log': 'commissioning: control off (scheduler margin 0.01, '
                    f'k_int 0), test force edges {self.ramp_s:g} s'}]
         steps = sorted([(c.time_s, 'force', c) for c in changes[1:]]

@@ -217,6 +217,8 @@ class ChannelInfo:
     state: str = 'no data'
     level: int = 3  # diagnostic_msgs STALE until the first report
     message: str = 'no report from the controller yet'
+    vibration_control: bool | None = None  # the operator's mode of this channel
+    flatness_control: bool | None = None
 
 
 @dataclass
@@ -275,9 +277,20 @@ class LineStatus:
             self.line_time_s = end
         self._update_reference()
 
-    def set_channel_info(self, channel: int, state: str, level: int, message: str) -> None:
-        if channel in self.channel_info:
-            self.channel_info[channel] = ChannelInfo(state, int(level), message)
+    def set_channel_info(self, channel: int, state: str, level: int, message: str,
+                         vibration: bool | None = None, flatness: bool | None = None,
+                         at_s: float = math.nan) -> None:
+        """A controller's report of one channel; its control mode (when given) also
+        sets the line's: a control is on when it is on in any channel."""
+        if channel not in self.channel_info:
+            return
+        self.channel_info[channel] = ChannelInfo(state, int(level), message, vibration,
+                                                 flatness)
+        for name in ('vibration_control', 'flatness_control'):
+            known = [getattr(i, name) for i in self.channel_info.values()
+                     if getattr(i, name) is not None]
+            if known:
+                self.set_value(name, any(known), at_s)
 
     def set_value(self, name: str, value, at_s: float) -> None:
         """Set one LineInputs field (tension_n, k_ppf_n_per_m, vibration_control, ...)."""
@@ -325,7 +338,9 @@ class LineStatus:
             chans.append(ChannelSnapshot(channel=c, figures=fig, state=info.state,
                                          level=info.level, message=info.message,
                                          stale=stale,
-                                         position_m=s.nominal_gap_m - fig.gap_mean_m))
+                                         position_m=s.nominal_gap_m - fig.gap_mean_m,
+                                         mode=control_mode(info.vibration_control,
+                                                           info.flatness_control)))
         bow = bow_deviation(s.actuator_offsets_m, [ch.position_m for ch in chans])
         rms = self._overall_rms([ch.figures for ch in chans if not ch.stale])
         db, pct = (outcome(rms, self.reference_rms_m)
@@ -348,6 +363,7 @@ class ChannelSnapshot:
     message: str
     stale: bool
     position_m: float
+    mode: str = 'unknown'  # control_mode() of the channel
 
 
 @dataclass(frozen=True)

@@ -71,6 +71,9 @@ PLANT_SCHEMA = Schema('strip_sim', (
                   read_only=True),
     Param('substeps', 2, 'exact ZOH integration steps per sample', low=1, high=20,
           read_only=True),
+    Param('computation_delay_samples', 1, 'computation delay of the controllers: the force '
+          'answering sample k acts from t_k+n (1: as a DSP that reads at t_k and writes at '
+          't_k+1; 0: at once, over [t_k, t_k+1])', low=0, high=1, read_only=True),
     same_quantity(q.ACTUATOR_MODEL, read_only=True),
     same_quantity(q.BIAS_CURRENT_A, read_only=True),
     same_quantity(q.FORCE_LIMIT_N, description='force limit per actuator (section 5.1)',
@@ -85,8 +88,19 @@ PLANT_SCHEMA = Schema('strip_sim', (
     _tension('tension_min_n', kgf_to_n(400.0), 'lowest modelled tension (reduced basis '
              'range)'),
     _tension('tension_max_n', kgf_to_n(1500.0), 'highest modelled tension'),
-    _tension('initial_tension_n', kgf_to_n(600.0), 'tension before the first '
-             '/strip/tension'),
+    _tension('initial_tension_n', kgf_to_n(600.0), 'true tension before the first '
+             '/strip/tension_true'),
+    Param('tension_reading.publish', True, "publish the tension meter's reading on "
+          '/strip/tension (false when another source, e.g. the OPC UA server, is the '
+          "line's tension)", read_only=True),
+    Param('tension_reading.period_s', 1.0, 'the tension meter publishes on a change and '
+          'every period (simulated time); 0 = on change only, as a PLC', unit='s', low=0.0,
+          high=600.0, read_only=True),
+    same_quantity(q.ROLL_DIAMETER_M, read_only=True,
+                  description='diameter of the eccentric roll: /strip/line_speed v sets the '
+                  'eccentricity frequency f = v / (pi D) (0.127 m: 2 m/s gives 5 Hz); '
+                  'before the first speed eccentricity.frequency_hz holds'),
+    same_quantity(q.LINE_SPEED_MAX_M_S, read_only=True),
     Param('krylov_q', 16, 'Krylov vectors per input and expansion tension (eq. 14)', low=4,
           high=40, read_only=True),
     Param('expansion_tensions', 3, 'expansion tensions of the reduced basis across the range',
@@ -112,6 +126,11 @@ PLANT_SCHEMA = Schema('strip_sim', (
           'is dead in lockstep', unit='s', low=0.01, high=60.0, read_only=True),
     Param('lockstep.startup_timeout_s', 20.0, 'wall time the first sample waits for the '
           'controllers to start', unit='s', low=0.0, high=600.0, read_only=True),
+    Param('lockstep.wait_for_recording_s', 0.0, 'lockstep: once every channel has answered '
+          'the first sample, wait up to this long (wall) for the recorder to match every '
+          'publisher of the loop before stepping, so the recording starts complete; 0: '
+          'do not wait (strip-line run sets it when it records)', unit='s', low=0.0,
+          high=600.0, read_only=True),
     Param('lockstep.resend_period_s', 0.02, 'a sample not yet answered is re-sent after this',
           unit='s', low=0.001, high=10.0, read_only=True),
     Param('publish.truth_every', 1, 'publish displacement_true and force_applied every n '
@@ -141,6 +160,13 @@ PLANT_SCHEMA = Schema('strip_sim', (
     Param('air_knife.rms_n', 0.5, 'air-knife force RMS', unit='N', low=0.0, high=100.0),
     Param('air_knife.band_hz', [1.0, 30.0], 'air-knife pass band [f_low, f_high]',
           unit='Hz', low=0.0, high=200.0, low_open=True, length=2),
+    Param('actuator_noise.enabled', False, 'broadband random force at the actuators on/off: '
+          'the same force at all five (the disturbance the broadband tuning minimises, '
+          'docs/tuning.md)'),
+    Param('actuator_noise.rms_n', 0.1, 'actuator noise force RMS (each actuator)', unit='N',
+          low=0.0, high=100.0),
+    Param('actuator_noise.band_hz', [0.2, 50.0], 'actuator noise pass band [f_low, f_high] '
+          '(Butterworth band-pass)', unit='Hz', low=0.0, high=200.0, low_open=True, length=2),
     Param('crossbow.enabled', False, 'static crossbow on/off (appears as a step of the '
           'static load)'),
     Param('crossbow.depth_m', 1e-3, 'crossbow depth at the sensor row: centre minus outer '

@@ -7,6 +7,8 @@ scheduler cannot disagree about the range of a force limit, a gap or a tension.
 
 from __future__ import annotations
 
+import math
+
 from .actuator import (ACTUATOR_MODELS, PILOT_BIAS_CURRENT_A, PILOT_MAX_CURRENT_A,
                        PILOT_MAX_FORCE_N, PILOT_NOMINAL_GAP_M)
 from .params import (LINE_THICKNESS_RANGE_M, LINE_WIDTH_RANGE_M, TENSION_RANGE_N,
@@ -39,6 +41,13 @@ SAMPLE_PERIOD_S = Param('sample_period_s', 1e-3, 'sample period (scan time T)', 
                         low=1e-4, high=1e-2)
 STATUS_PERIOD_S = Param('diagnostics_period_s', 1.0, 'period of /diagnostics', unit='s',
                         low=0.05, high=60.0, read_only=True)
+ROLL_DIAMETER_M = Param('roll_diameter_m', 0.4 / math.pi,
+                        'diameter of the roll whose eccentricity is the roll tone: f = v / '
+                        '(pi D) for line speed v (0.127 m: 2 m/s gives 5 Hz)', unit='m',
+                        low=0.0, high=5.0, low_open=True)
+LINE_SPEED_MAX_M_S = Param('line_speed_max_m_s', 5.0, 'largest valid /strip/line_speed '
+                           'reading; a reading outside [0, max] is rejected and the last '
+                           'valid one kept', unit='m/s', low=0.0, high=20.0, low_open=True)
 CHANNEL_LIST = Param('channels', list(range(1, N_CHANNELS + 1)), 'channels 1-5')
 """A list of channel numbers; its rule is :func:`channel_list`."""
 

@@ -116,6 +116,18 @@ class StabilityLimits:
                 self._cache.popitem(last=False)
         return result
 
+    def cached(self, params: StripParameters, tension_n: float):
+        """The limit of T's grid tension if it is cached (no computation), else None."""
+        key = (params, round(self.grid(tension_n) / self.resolution_n))
+        with self._lock:
+            return self._cache.get(key)
+
+    def quick(self, params: StripParameters) -> bool:
+        """A limit of this geometry was computed before: its model is built, so a new
+        tension's limit costs one factorisation (about 7 ms), not a model build."""
+        with self._lock:
+            return any(p == params for p, _ in self._cache)
+
     def conservative(self, params: StripParameters, tension_n: float):
         """Cached limit at the highest grid tension <= T for this geometry, else None."""
         best = None
@@ -507,7 +519,11 @@ class GainSchedule:
         return self.k_applied
 
     def set_settings(self, settings: ScheduleSettings) -> float:
-        """New rules (margin, k_neg, rates...): a lower target applies at once."""
+        """New rules (margin, k_neg, rates, tuning method...): a lower target applies at
+        once; a tuning of another method than the new one is dropped (the paper's
+        gain-only schedule needs none, a broadband one is computed anew)."""
+        if self.tuning is not None and self.tuning.method != settings.tuning:
+            self.tuning = None
         self.settings = settings
         return self.apply_limit(self.limit)
 

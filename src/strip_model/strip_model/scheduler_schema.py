@@ -83,9 +83,37 @@ SCHEDULER_SCHEMA = Schema('gain_scheduler', (
           'at the trip', low=0.0, high=1.0, field='trip_gain_fraction'),
     same_quantity(q.NOMINAL_GAP_M),
     q.STATUS_PERIOD_S,
+    Param('tuning', 'broadband', "PPF tuning: 'broadband' (per tension and coil the filter "
+          'frequency, damping and K_PPF <= margin (K_crit - k_neg) that minimise the 0-50 Hz '
+          'vibration, sent to the controllers together with the tone path tables; '
+          "docs/tuning.md) or 'paper' (the paper's gain-only schedule K_PPF = margin (K_crit "
+          "- k_neg) with 5 Hz / 0.7, for reproduction)", choices=('broadband', 'paper')),
+    Param('tone_rejection', True, "with tuning broadband: turn the controllers' roll-tone "
+          'rejection on, with the secondary-path tables of the tuned loop (docs/'
+          'controller.md); tuning paper always turns it off'),
+    Param('tuning_k_int', 5000.0, 'flatness gain K_int the controllers run beside the PPF, '
+          'for the broadband tuning (the line runs 5000)', unit='N/(m s)', low=0.0,
+          high=10000.0, read_only=True),
     Param('model_calibration_file', '', 'commissioning calibration (strip-bag identify, '
           'docs/commissioning.md): K_crit from the measured model, its negative stiffness '
           "included (replaces k_neg); '' = the nominal model", type='str'),
+    # the tension cross-check (strip_model.tension_check.TensionCheckSettings)
+    Param('tension_check.enabled', True, "cross-check the reported tension against the "
+          "strip's first resonance in the gaps; a rise of K_PPF needs their agreement "
+          "(false: the paper's scheme, the reading alone)", field='enabled'),
+    Param('tension_check.window_s', 4.0, 'gap data after a change of the reading or of '
+          'K_PPF that a verdict needs', unit='s', low=1.0, high=60.0, read_only=True,
+          field='window_s'),
+    Param('tension_check.tolerance', 0.10, 'largest relative difference of measured and '
+          'predicted resonance that agrees', low=0.01, high=0.5, field='tolerance'),
+    Param('tension_check.min_prominence', 8.0, 'fitted resonance peak over the noise floor '
+          'below which the resonance is not visible', low=1.0, high=1000.0,
+          field='min_prominence'),
+    Param('tension_check.report_after_s', 1.5, 'a disagreement is reported (WARN), and may '
+          'lower the gain, once it has lasted this long; rises are held at once', unit='s',
+          low=0.0, high=600.0, field='report_after_s'),
+    Param('tension_check.period_s', 1.0, 'interval between verdicts', unit='s', low=0.1,
+          high=60.0, read_only=True, field='period_s'),
 ), rules=(
     Rule(('controller_nodes',), 'controller_nodes distinct, non-empty names',
          _controller_names),

@@ -10,7 +10,7 @@ A table sits between two marker lines::
     <!-- END parameters -->
 
 with the node (``strip_sim``, ``strip_ppf_controller``, ``gain_scheduler``,
-``strip_scenario``) and the selection (``all``, ``read-only``, ``dynamic``).
+``strip_scenario``, ``strip_status``) and the selection (``all``, ``read-only``, ``dynamic``).
 """
 
 from __future__ import annotations
@@ -24,10 +24,11 @@ from .controller_schema import CONTROLLER_SCHEMA
 from .plant_schema import PLANT_SCHEMA
 from .scenario_schema import SCENARIO_SCHEMA
 from .scheduler_schema import SCHEDULER_SCHEMA
+from .status_schema import STATUS_SCHEMA
 
 SCHEMAS = {s.node: s for s in (PLANT_SCHEMA, CONTROLLER_SCHEMA, SCHEDULER_SCHEMA,
-                               SCENARIO_SCHEMA)}
-DOCS = ('plant.md', 'controller.md', 'scheduler.md')
+                               SCENARIO_SCHEMA, STATUS_SCHEMA)}
+DOCS = ('plant.md', 'controller.md', 'scheduler.md', 'status.md')
 _SELECTIONS = {'all': None, 'read-only': True, 'dynamic': False}
 _BLOCK = re.compile(r'(<!-- BEGIN parameters (\S+) (\S+) \(python -m strip_model.schema_docs'
                     r'\) -->\n)(.*?)(<!-- END parameters -->)', re.S)

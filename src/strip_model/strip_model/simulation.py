@@ -44,7 +44,7 @@ from .actuator import ACTUATOR_MODELS, make_actuator
 from .fem import build_fe_model
 from .krylov import DEFAULT_BETA, ReducedStripModel, reduce
 from .params import StripParameters, kgf_to_n, validate_tension
-from .plant import DiscreteStripPlant
+from .plant import PLANT_FORMS
 from .plant_schema import PLANT_SCHEMA, TEST_FORCE_LIMIT_N
 
 EXTRA_INPUTS = ('eccentricity', 'air_knife', 'crossbow')
@@ -83,6 +83,11 @@ class PlantConfig:
     seed: int = 0
     mismatch_negative_stiffness_n_per_m: tuple = (0.0, 0.0, 0.0, 0.0, 0.0)
     mismatch_thickness_scale: float = 1.0
+    plant_form: str = 'dense'
+    # 0 here (the paper's zero-delay plant, which the core's frequency-domain checks,
+    # tuning and identification compare with); the line's default is 1 (PLANT_SCHEMA:
+    # the plant node and strip-line simulate)
+    computation_delay_samples: int = 0
 
     def __post_init__(self):
         def positive(name):
@@ -102,6 +107,13 @@ class PlantConfig:
         if self.actuator_model not in ACTUATOR_MODELS:
             raise ValueError(f'actuator_model must be one of {ACTUATOR_MODELS}, '
                              f'got {self.actuator_model!r}')
+        if self.computation_delay_samples not in (0, 1) or \
+                isinstance(self.computation_delay_samples, bool):
+            raise ValueError('computation_delay_samples must be 0 or 1, got '
+                             f'{self.computation_delay_samples!r}')
+        if self.plant_form not in PLANT_FORMS:
+            raise ValueError(f'plant_form must be one of {sorted(PLANT_FORMS)}, '
+                             f'got {self.plant_form!r}')
         if self.crossbow_shape not in dist.CROSSBOW_SHAPES:
             raise ValueError(f'crossbow_shape must be one of {dist.CROSSBOW_SHAPES}, '
                              f'got {self.crossbow_shape!r}')
@@ -142,6 +154,9 @@ class RuntimeSettings:
     air_knife_enabled: bool = False
     air_knife_rms_n: float = 0.5
     air_knife_band_hz: tuple = (1.0, 30.0)
+    actuator_noise_enabled: bool = False
+    actuator_noise_rms_n: float = 0.1
+    actuator_noise_band_hz: tuple = (0.2, 50.0)
     crossbow_enabled: bool = False
     crossbow_depth_m: float = 1e-3
     sensor_noise_m: float = 2e-6
@@ -169,8 +184,8 @@ class RuntimeSettings:
                 raise ValueError(f'unknown plant setting {name!r}')
             param = PLANT_SCHEMA.by_field(name)
             value = param.validate(value, name)
-            if param.name == 'air_knife.band_hz' and not value[0] < value[1]:
-                raise ValueError(f'air_knife_band_hz must be [low, high] with low < high, '
+            if param.name.endswith('.band_hz') and not value[0] < value[1]:
+                raise ValueError(f'{name} must be [low, high] with low < high, '
                                  f'got {list(value)!r}')
             changes[name] = value
         return dataclasses.replace(self, **changes)
@@ -207,6 +222,17 @@ class VibrationMonitor:
     def add(self, values: np.ndarray) -> None:
         self.buf[self.count % self.window] = values
         self.count += 1
+
+    def add_block(self, values: np.ndarray) -> None:
+        """Add rows of values in order (as many :meth:`add` calls)."""
+        values = np.asarray(values)
+        n = len(values)
+        if n >= self.window:
+            values, self.count = values[-self.window:], self.count + n - self.window
+            n = self.window
+        idx = (self.count + np.arange(n)) % self.window
+        self.buf[idx] = values
+        self.count += n
 
     def _filled(self) -> np.ndarray:
         return self.buf[:min(self.count, self.window)]
@@ -248,9 +274,10 @@ class StripSimulation:
         self.reduced = reduced
         self.n_act = c.strip.n_actuators
         t0 = c.crossbow_reference_tension_n if initial_tension_n is None else initial_tension_n
-        self.plant = DiscreteStripPlant(self.reduced, self._clamped(t0), c.internal_step_s,
-                                        (c.tension_min_n, c.tension_max_n),
-                                        c.tension_grid_rtol)
+        self.plant = PLANT_FORMS[c.plant_form](self.reduced, self._clamped(t0),
+                                               c.internal_step_s,
+                                               (c.tension_min_n, c.tension_max_n),
+                                               c.tension_grid_rtol)
         self.true_tension_n = float(validate_tension(t0))  # the line's, before clamping
         # crossbow load scale per metre of bow depth at the reference tension
         self._crossbow_per_m = 1.0 / dist.crossbow_depth_per_unit(
@@ -264,11 +291,17 @@ class StripSimulation:
         self._rng = np.random.default_rng(c.seed)
         self._air_knife = None
         self._air_knife_band = None
+        self._actuator_noise = None
         self.step_index = 0
         self._eccentricity_phase_rad = 0.0  # roll phase at the present sample [rad]
         self.line_speed_m_s = None  # [m/s], once set_line_speed was called
         self.command_n = np.zeros(self.n_act)
         self.command_time_s = np.full(self.n_act, -math.inf)
+        # computation delay: commands taken during sample k act from the next step on
+        self.delay_samples = c.computation_delay_samples
+        self._next_n = np.zeros(self.n_act)
+        self._next_time_s = np.full(self.n_act, -math.inf)
+        self._next_set = np.zeros(self.n_act, dtype=bool)
         self.rejected_commands = 0
         self.saturated_samples = 0
         self.contact = None  # (time_s, channel 1-based, side '+z'/'-z') once latched
@@ -330,6 +363,8 @@ class StripSimulation:
             self._test_start_s = self.time_s
         if 'air_knife_band_hz' in changes:
             self._air_knife = None
+        if 'actuator_noise_band_hz' in changes:
+            self._actuator_noise = None
 
     def test_force(self, t_s: float) -> np.ndarray:
         """Test force per actuator [N] at time t [s]: a raised-cosine move to the setting."""
@@ -342,23 +377,46 @@ class StripSimulation:
         return self._test_from + w * (target - self._test_from)
 
     # -- commands ---------------------------------------------------------------
-    def set_command(self, channels, forces_n, now_s: float | None = None) -> int:
+    def set_command(self, channels, forces_n, now_s: float | None = None,
+                    answers_index: int | None = None) -> int:
         """Hold forces [N] for channels (1-based) from time now_s [s] (default: now).
 
-        Non-finite forces and unknown channels are rejected (counted, not applied);
-        returns how many channel values were accepted.
+        With ``computation_delay_samples`` 1 a command taken during sample k (it answers
+        sample k) acts from the step after the next: over [t_k+1, t_k+2], as a DSP that
+        reads at t_k and writes at t_k+1; with 0 it acts over [t_k, t_k+1].
+        ``answers_index``: the sample k the command answers, when known; with the delay a
+        command for a sample already stepped past (a pipelined lockstep plant steps while
+        the controllers answer) acts from the next step on.  Non-finite forces and
+        unknown channels are rejected (counted, not applied); returns how many channel
+        values were accepted.
         """
         now = self.time_s if now_s is None else float(now_s)
+        if self.delay_samples and (answers_index is None or answers_index >= self.step_index):
+            return self._set(channels, forces_n, now, self._next_n, self._next_time_s,
+                             self._next_set)
+        return self._set(channels, forces_n, now, self.command_n, self.command_time_s, None)
+
+    def _set(self, channels, forces_n, now, target, times, mark) -> int:
         accepted = 0
         for ch, f in zip(channels, forces_n):
             if not isinstance(ch, (int, np.integer)) or not 1 <= ch <= self.n_act \
                     or not _finite(f):
                 self.rejected_commands += 1
                 continue
-            self.command_n[ch - 1] = float(f)
-            self.command_time_s[ch - 1] = now
+            target[ch - 1] = float(f)
+            times[ch - 1] = now
+            if mark is not None:
+                mark[ch - 1] = True
             accepted += 1
         return accepted
+
+    def _promote_commands(self) -> None:
+        """Delay: the commands taken during the sample just stepped act from now on."""
+        m = self._next_set
+        if m.any():
+            self.command_n[m] = self._next_n[m]
+            self.command_time_s[m] = self._next_time_s[m]
+            m[:] = False
 
     def timed_out_channels(self) -> np.ndarray:
         """Boolean per channel: no command within the timeout (counts as zero force)."""
@@ -373,6 +431,13 @@ class StripSimulation:
                                                     seed=self.config.seed + 1)
             self._air_knife_band = s.air_knife_band_hz
         return self._air_knife
+
+    def _actuator_noise_source(self):
+        if self._actuator_noise is None:
+            self._actuator_noise = dist.BandLimitedNoise(
+                1.0 / self.config.internal_step_s, *self.settings.actuator_noise_band_hz,
+                seed=self.config.seed + 2)
+        return self._actuator_noise
 
     def step(self) -> Sample:
         """Advance one sample period and return the new sample."""
@@ -397,6 +462,8 @@ class StripSimulation:
             force = self.actuator.force(total, z) + self._k_mismatch * z
             force_sum += force
             u[:self.n_act] = force
+            if s.actuator_noise_enabled:  # a disturbance at the actuators, not their force
+                u[:self.n_act] += s.actuator_noise_rms_n * self._actuator_noise_source().next()
             u[self.n_act] = (s.eccentricity_amplitude_n * math.sin(
                 self._eccentricity_phase_rad + 2 * math.pi * s.eccentricity_frequency_hz
                 * (ts - t0) + s.eccentricity_phase_rad) if s.eccentricity_enabled else 0.0)
@@ -409,6 +476,8 @@ class StripSimulation:
                 self.contact = (t0 + (i + 1) * h, ch + 1, '+z' if z[ch] > 0 else '-z')
                 self.plant.freeze()
         self.step_index += 1
+        if self.delay_samples:
+            self._promote_commands()
         # the roll turns on: its phase stays continuous when the line speed changes
         self._eccentricity_phase_rad = (self._eccentricity_phase_rad + 2 * math.pi
                                         * s.eccentricity_frequency_hz * c.sample_period_s) \
@@ -464,16 +533,29 @@ class StripSimulation:
         g = self.reduced.dc_gain(t)[:, :self.n_act]
         return with_negative_stiffness(0.5 * (g + g.T), self.negative_stiffness_per_actuator)
 
-    def k_crit(self, tension_n: float | None = None) -> tuple[float, float]:
-        """(K_crit of the ideal model, true K_crit) [N/m] at tension T [N].
+    def stability_limits(self, tension_n: float | None = None) -> tuple[float, float, str]:
+        """(K_crit of the ideal model, true K_crit, '') [N/m] at tension T [N], or (K_crit
+        ideal, NaN, why no gain is stable) when the negative stiffness makes the strip
+        statically unstable before any gain (for a status that must not fail).
 
-        The true limit is 1/lambda_max of :meth:`true_dc_gain`; with the same k_neg at
+        The true limit is that of the simulated strip with every actuator's negative
+        stiffness (:func:`strip_model.stability.k_crit_true`); with the same k_neg at
         every actuator it is exactly K_crit - k_neg.
         """
-        from .stability import k_crit_equal
+        from .stability import NoStableGain, k_crit_equal, k_crit_true
         t = self.tension_n if tension_n is None else tension_n
         g = self.reduced.dc_gain(t)[:, :self.n_act]
         k_ideal = k_crit_equal(0.5 * (g + g.T))
-        if not np.any(self._k_mismatch):
-            return k_ideal, k_ideal - self.negative_stiffness_n_per_m
-        return k_ideal, k_crit_equal(self.true_dc_gain(t))
+        try:
+            return k_ideal, k_crit_true(g, self.negative_stiffness_per_actuator), ''
+        except NoStableGain as exc:
+            return k_ideal, math.nan, str(exc)
+
+    def k_crit(self, tension_n: float | None = None) -> tuple[float, float]:
+        """(K_crit ideal, true K_crit) [N/m] (:meth:`stability_limits`); NoStableGain
+        when no gain is stable."""
+        from .stability import NoStableGain
+        k_ideal, k_true, reason = self.stability_limits(tension_n)
+        if reason:
+            raise NoStableGain(reason)
+        return k_ideal, k_true

@@ -119,6 +119,37 @@ def k_crit_with_negative_stiffness(k_crit_ideal: float, k_neg: float) -> float:
     return k_crit_ideal - k_neg
 
 
+def k_crit_true(g: np.ndarray, k_neg_n_per_m) -> float:
+    """Equal-gain K_crit [N/m] of the strip with a negative stiffness k_j [N/m] at each
+    actuator (a magnet model, a per-actuator plant mismatch): 1/lambda_max of
+    (g^-1 - diag(k))^-1.
+
+    The strip is statically stable before any gain only while g^-1 - diag(k) (its
+    stiffness seen at the actuators, the Schur complement of K - B k B^T) is positive
+    definite, i.e. lambda_max(g^1/2 k g^1/2) < 1; otherwise the modified DC gain has a
+    non-positive eigenvalue, which :func:`k_crit_equal` would skip and report another
+    mode's limit: NoStableGain instead, with the reason.  With the same k at every
+    actuator this is exactly :func:`k_crit_with_negative_stiffness`.
+    """
+    g = 0.5 * (np.asarray(g, dtype=float) + np.asarray(g, dtype=float).T)
+    k = np.broadcast_to(np.asarray(k_neg_n_per_m, dtype=float), (g.shape[0],))
+    if not np.all(np.isfinite(k)):
+        raise ValueError(f'negative stiffness must be finite [N/m], got {k.tolist()}')
+    if np.any(k > 0):  # (a negative entry is an extra positive stiffness)
+        w, v = np.linalg.eigh(g)
+        if w.min() <= 0:
+            raise ValueError('g must be positive definite (a compliance)')
+        root = (v * np.sqrt(w)) @ v.T  # g^1/2
+        static = float(np.linalg.eigvalsh(root @ (k[:, None] * root)).max())
+        if static >= 1.0:
+            raise NoStableGain(
+                f'no stable gain: the negative stiffness {np.round(k, 1).tolist()} N/m at '
+                f'the actuators makes the strip statically unstable before any PPF gain '
+                f'(lambda_max(g^1/2 k g^1/2) = {static:.4f} >= 1: K - k B B^T has a '
+                'non-positive eigenvalue)')
+    return k_crit_equal(with_negative_stiffness(g, k))
+
+
 def k_crit(model: StripFEModel, tension_n: float,
            extra_stiffness_n_per_m: float = 0.0) -> float:
     """K_crit(T) [N/m] for equal gains, from the FE model at tension T [N].

@@ -5,29 +5,32 @@ at 600 kgf, 10.61 Hz at 1300 kgf, Table 2), and the line's own disturbances (air
 turbulence, roll eccentricity) keep it visible in the gap signals.  The check compares
 what the strip shows with what the model predicts for the tension the line reports:
 
-* :class:`ResonancePredictor`: the peak frequency [Hz] of the *closed loop's* response of
-  the mean gap to a uniform pressure on the span, from the reduced strip model (Krylov,
-  eqs. 14-18, basis merged over the tension range so the stiffness is affine in T) with
-  the present K_PPF, PPF filter (eq. 23) and integral gain (eq. 52).  The loop matters:
-  PPF with a 5 Hz filter stiffens the modes above the filter, so at 600 kgf and
-  K_PPF = 1998 N/m the first resonance is at 8.2 Hz, not at the open-loop 7.32 Hz;
-* :class:`ResonanceEstimator`: the measured peak from blocks of gap samples (mean over the
-  channels, which keeps the symmetric first mode and cancels the antisymmetric ones;
-  decimated by block means to 100 Hz; Hann-windowed periodogram of the data since the
-  last change, zero-padded; spectral lines such as the roll eccentricity removed by a
-  median test; peak refined by a parabola on the log spectrum).  Vectorized numpy work
-  per block, no per-sample Python;
+* :class:`ResonancePredictor`: the first resonance [Hz] of the *closed loop's* response
+  of the mean gap to a pressure over the air knife's band, from the reduced strip model
+  (Krylov, eqs. 14-18, basis merged over the tension range so the stiffness is affine in
+  T) with the present K_PPF, PPF filter (eq. 23), integral gain (eq. 52) and the
+  magnets' k_neg.  The loop matters: PPF with a 5 Hz filter stiffens the modes above the
+  filter, so at 600 kgf and K_PPF = 1998 N/m the first resonance is at 8.1 Hz, not at
+  the open-loop 7.32 Hz;
+* :class:`ResonanceEstimator`: the measured resonance from blocks of gap samples (mean
+  over the channels, which keeps the symmetric first mode and cancels the antisymmetric
+  ones; 10 ms bin means placed by the samples' stamps, so lost samples leave gaps instead
+  of shifting time; spectral lines such as the roll eccentricity fitted and subtracted;
+  Hann-weighted periodogram of the samples present over 2 s segments; a resonance-plus-
+  floor fit, :func:`fit_resonance`, the same fit as for the prediction).  Vectorized
+  numpy work per block, no per-sample Python;
 * :class:`TensionCheck`: the decision.  Agreement when |f_est - f_pred(T_reported)| is
-  within the tolerance; otherwise the tension the strip shows (the lower edge of the
-  model's inverse at f_est - tolerance) and the gain of the lower of the two tensions.
+  within the tolerance; otherwise the tension the strip shows (the model's inverse at
+  f_est) and the gain of the lower of the two tensions; :class:`TensionSupervisor` runs
+  it for the scheduler node.
 
 Why a windowed spectrum and not an identifier (e.g. an AR model or subspace fit): the
 gaps carry a strong spectral line (the 5 Hz eccentricity is 20 times the resonance peak
 in power at 600 kgf) next to a broad closed-loop resonance (damping 5-10 %).  An AR model
 spends its poles on the line and its damping estimate is biased by the sensor noise; in
-the periodogram the line stays in 3 bins and a median test removes it, and the peak of a
-resonance is where the model's predicted response peaks, so estimate and prediction are
-the same quantity.  See docs/scheduler.md for the measured spread and the tolerance.
+the periodogram the line stays within its window's main lobe and is found and removed,
+and fitting measurement and prediction with the same resonance model compares like with
+like.  See docs/scheduler.md for the measured spread and the tolerance.
 """
 
 from __future__ import annotations
@@ -119,22 +122,27 @@ class ResonancePredictor:
         return g[:, :, :self.n_act], g[:, :, self.n_act]
 
     def response(self, tension_n: float, controls: ControlSettings, freqs_hz=None,
-                 k_neg: float = 0.0) -> np.ndarray:
-        """|mean gap displacement / disturbance force| [m/N] at the frequencies [Hz]."""
+                 k_neg=0.0) -> np.ndarray:
+        """|mean gap displacement / disturbance force| [m/N] at the frequencies [Hz];
+        ``k_neg`` [N/m] one value or one per actuator."""
         f = self.freqs_hz if freqs_hz is None else np.asarray(freqs_hz, dtype=float)
         g, g_d = self._plant_response(float(tension_n), f)
         s = 2j * np.pi * f
         wf = 2 * np.pi * controls.filter_frequency_hz
         ppf = wf * wf / (s * s + 2 * controls.filter_damping * wf * s + wf * wf)
-        ctrl = controls.k_ppf * ppf - controls.k_int / s + k_neg  # u = C(s) y per channel
-        loop = np.eye(self.n_act)[None] - g * ctrl[:, None, None]
+        k_neg = np.broadcast_to(np.asarray(k_neg, dtype=float), (self.n_act,))
+        # u_j = C_j(s) y_j per channel
+        ctrl = (controls.k_ppf * ppf - controls.k_int / s)[:, None] + k_neg[None, :]
+        loop = np.eye(self.n_act)[None] - g * ctrl[:, None, :]
         y = np.linalg.solve(loop, g_d[:, :, None])[:, :, 0]
         return np.abs(y.mean(axis=1))
 
-    def fit_hz(self, tension_n: float, controls: ControlSettings, k_neg: float = 0.0) -> float:
-        """Resonance [Hz] fitted to the predicted response (cached per 1 N, 1 N/m)."""
+    def fit_hz(self, tension_n: float, controls: ControlSettings, k_neg=0.0) -> float:
+        """Resonance [Hz] fitted to the predicted response (cached per 1 N, 1 N/m);
+        ``k_neg`` [N/m] one value or one per actuator."""
         key = (round(float(tension_n)), round(controls.k_ppf), controls.filter_frequency_hz,
-               controls.filter_damping, round(controls.k_int), round(float(k_neg)))
+               controls.filter_damping, round(controls.k_int),
+               tuple(int(round(v)) for v in np.atleast_1d(np.asarray(k_neg, dtype=float))))
         hit = self._cache.get(key)
         if hit is not None:
             return hit
@@ -146,9 +154,32 @@ class ResonancePredictor:
         self._cache[key] = value
         return value
 
-    def curve(self, tensions_n, controls: ControlSettings, k_neg: float = 0.0) -> np.ndarray:
+    def curve(self, tensions_n, controls: ControlSettings, k_neg=0.0) -> np.ndarray:
         """Fitted resonance [Hz] at each tension [N] for the same control settings."""
         return np.array([self.fit_hz(t, controls, k_neg) for t in tensions_n])
+
+
+class CalibratedPredictor:
+    """The prediction on a commissioned line (strip_model.calibration.ModelCalibration,
+    what the scheduler's limit uses too): the strip of the calibrated thickness, the
+    reading [N] mapped to the strip's true tension ((reading - offset) / scale) and each
+    actuator's measured negative stiffness, which replaces the k_neg the caller passes
+    (as the calibrated limit has it inside).  Same interface as
+    :class:`ResonancePredictor`, tensions being readings."""
+
+    def __init__(self, base: ResonancePredictor, calibration):
+        if calibration.n_actuators != base.n_act:
+            raise ValueError(f'the calibration has {calibration.n_actuators} actuators, '
+                             f'the model {base.n_act}')
+        self.base, self.calibration = base, calibration
+
+    def fit_hz(self, reading_n: float, controls: ControlSettings, k_neg=0.0) -> float:
+        cal = self.calibration
+        return self.base.fit_hz(cal.true_tension(reading_n), controls,
+                                cal.negative_stiffness_n_per_m)
+
+    def curve(self, readings_n, controls: ControlSettings, k_neg=0.0) -> np.ndarray:
+        return np.array([self.fit_hz(t, controls) for t in readings_n])
 
 
 def _refined_peak(freqs: np.ndarray, log_power: np.ndarray, i: int) -> float:
@@ -173,16 +204,17 @@ def _regular(n: int, fs_hz: float) -> np.ndarray:
 
 
 def remove_lines(x: np.ndarray, fs_hz: float, band_hz: tuple, max_lines: int = 3,
-                 narrowness: float = 30.0, times_s=None) -> tuple[np.ndarray, list]:
+                 strength: float = 20.0, times_s=None) -> tuple[np.ndarray, list]:
     """Subtract spectral lines (sinusoids: roll eccentricity, mains) from x.
 
-    A peak of the Hann-weighted periodogram in ``band_hz`` is a line when its power
-    exceeds ``narrowness`` times the power 3 resolution bins (3 / duration) to either
-    side: a Hann window's line has fallen by more than 40 dB there, a resonance of 2 %
-    damping or more by less than 10 dB at the durations used here.  Each line is fitted
-    by least squares (sine and cosine at the refined frequency, at the samples' times
-    ``times_s``, regular at fs when None: lost samples are simply absent) and
-    subtracted.  Returns (cleaned x, line frequencies [Hz])."""
+    The strongest peak of the Hann-weighted periodogram in ``band_hz``, when it exceeds
+    ``strength`` times the band's median power, is fitted by least squares (sine and
+    cosine at its refined frequency, at the samples' times ``times_s``: regular at fs
+    when None, lost samples simply absent) and subtracted for a trial.  It was a line
+    when the power one resolution bin (1 / duration) to either side has gone too (below
+    a tenth): a line's leakage vanishes with it, whatever the sampling; a resonance
+    spreads over several bins and keeps them, so it is left alone.  Returns (cleaned x,
+    line frequencies [Hz])."""
     n = x.size
     t = _regular(n, fs_hz) if times_s is None else np.asarray(times_s, dtype=float)
     if n < 8:
@@ -191,20 +223,24 @@ def remove_lines(x: np.ndarray, fs_hz: float, band_hz: tuple, max_lines: int = 3
     window = 0.5 - 0.5 * np.cos(2 * np.pi * (t - t[0] + 0.5 / fs_hz) / duration)
     step = 0.25 / duration  # 4 points per resolution bin, then a fine grid near the top
     freqs = np.arange(band_hz[0], band_hz[1] + step / 2, step)
-    offset = 3.0 / duration
     lines = []
     for _ in range(max_lines):
         power = _dft_power(x * window, t, freqs)
         i = int(np.argmax(power))
-        sides = _dft_power(x * window, t, np.array([freqs[i] - offset, freqs[i] + offset]))
-        if power[i] < narrowness * sides.max():
+        if power[i] < strength * float(np.median(power)):
             break
         fine = freqs[i] + np.linspace(-step, step, 21)
         fine_power = _dft_power(x * window, t, fine)
         f_line = _refined_peak(fine, np.log(fine_power + 1e-300), int(np.argmax(fine_power)))
         basis = np.column_stack([np.sin(2 * np.pi * f_line * t), np.cos(2 * np.pi * f_line * t)])
         coef, *_ = np.linalg.lstsq(basis, x, rcond=None)
-        x = x - basis @ coef
+        trial = x - basis @ coef
+        sides = np.array([f_line - 1.0 / duration, f_line + 1.0 / duration])
+        before = _dft_power(x * window, t, sides).sum()
+        after = _dft_power(trial * window, t, sides).sum()
+        if after > 0.1 * before:
+            break  # a resonance (or noise), not a line
+        x = trial
         lines.append(f_line)
     return x, lines
 
@@ -422,7 +458,11 @@ class ResonanceEstimator:
         if data is None:
             return None
         t, x, k_mean = data
-        x = x - x.mean()
+        # a quadratic trend off, not only the mean: a slow drift of the mean gap (a
+        # crossbow being flattened by the integral loop) leaks over the band and hides
+        # the eccentricity line from the line removal, which then looks like a resonance
+        tc = t - t.mean()
+        x = x - np.polyval(np.polyfit(tc, x, 2), tc)
         x, lines = remove_lines(x, self.fs_hz, self.band_hz, times_s=t)
         freqs, power = welch_spectrum(x, self.fs_hz, int(round(self.segment_s * self.fs_hz)),
                                       band_hz=self.band_hz, times_s=t)
@@ -451,13 +491,13 @@ class TensionCheckSettings:
 
     ``window_s``: data [s] an estimate needs, all of it taken after the last change of
     the reading; ``segment_s``: Welch segment [s]; ``tolerance``: largest relative
-    difference |f_est - f_pred| / f_pred that agrees.  Measured with a 5 s window
-    (bench/bench_tension_check.py, 55 estimates per tension on the simulated line): spread
-    (1 sigma) 3.2 / 2.4 / 1.7 % of f and bias +1.5 / +1.9 / +0.9 % at 600 / 800 / 1300
-    kgf, so 0.10 is 2.7 sigma plus the bias at 600 kgf and more than 3.3 sigma above it;
-    since f ~ T^0.36-0.39 (closed loop) it lets a reading through that is at most about
-    30 % high, where K_PPF = 0.8 K_crit(reading) reaches about K_crit(true): every larger
-    error is caught;
+    difference |f_est - f_pred| / f_pred that agrees.  Measured with a 4 s window
+    (bench/bench_tension_check.py, 56 estimates per tension on the simulated line): spread
+    (1 sigma) 3.6 / 2.6 / 2.0 % of f and bias +2.0 / +1.8 / +0.9 % at 600 / 800 / 1300
+    kgf, so 0.10 is 3.3 sigma below the prediction at 600 kgf (the side that lowers the
+    gain) and 2.2 sigma above it, more at higher tensions; since f ~ T^0.36-0.39 (closed
+    loop) it lets a reading through that is at most about 30 % high, where K_PPF =
+    0.8 K_crit(reading) reaches about K_crit(true): every larger error is caught;
     ``min_prominence``: fitted peak over floor below which the resonance counts as not
     visible (without broadband excitation the fit gives at most 3.8); ``band_hz``: where
     the first resonance is looked for; ``change_fraction``: a change of the reading by
@@ -526,8 +566,10 @@ class TensionCheck:
     * agree: |f_est - f_pred(T_reported)| <= tolerance f_pred -> no ceiling;
     * pending or unseen -> ceiling = the tension in use (a rise waits; nothing falls);
     * disagree -> ceiling = min(T_reported, T_strip): T_strip is the tension in use
-      while the strip is consistent with it or shows more, else the tension it shows
-      (the gain falls to that limit).  The gain never rises on a disagreement.
+      while the strip is consistent with it or shows more, else the upper edge of the
+      tension it shows (the gain falls to that limit once the disagreement has lasted
+      ``report_after_s``; until then it is held).  The gain never rises on a
+      disagreement.
     """
 
     def __init__(self, predictor: ResonancePredictor | None,
@@ -595,6 +637,7 @@ class TensionCheck:
             self.reference_n = float(tension_n)
             self.since_s = float(t_s)
             self._last_eval_s = -math.inf  # a verdict as soon as the window is full
+            self._disagree_since = None  # a new claim: the next verdict judges it
             return True
         return False
 
@@ -641,8 +684,9 @@ class TensionCheck:
         s = self.settings
         if not s.enabled:
             return Verdict('off', t_s, reported_n, 'tension cross-check off')
+        predictor = self.predictor  # one model for the whole verdict (a coil may change it)
         est = self.estimator.fit(data)
-        if est is None or self.predictor is None:
+        if est is None or predictor is None:
             return self.pending(reported_n, t_s, tension_in_use_n)
         k = est.k_ppf_mean
         ctrl = ControlSettings(k, controls.filter_frequency_hz, controls.filter_damping,
@@ -657,7 +701,7 @@ class TensionCheck:
                 f'gaps (peak {est.prominence:.1f} x the floor, {s.min_prominence:g} needed; '
                 'too little excitation); a rise of the gain waits', frequency_hz=f_est,
                 ceiling_n=tension_in_use_n, k_ppf=k, compute_s=_time.perf_counter() - start)
-        f_pred = self.predictor.fit_hz(reported_n, ctrl, k_neg)
+        f_pred = predictor.fit_hz(reported_n, ctrl, k_neg)
         tol = s.tolerance * f_pred
         if abs(f_est - f_pred) <= tol:
             return Verdict(
@@ -666,10 +710,12 @@ class TensionCheck:
                 f'(resonance {f_est:.2f} Hz, predicted {f_pred:.2f} +- {tol:.2f} Hz at '
                 f'K_PPF {k:.0f} N/m)', f_est, f_pred, tol, reported_n, ceiling_n=None,
                 k_ppf=k, compute_s=_time.perf_counter() - start)
-        shown = self._invert(f_est, ctrl, k_neg)
-        lo_t = self._invert(f_est - tol, ctrl, k_neg)
-        hi_t = self._invert(f_est + tol, ctrl, k_neg)
-        strip = tension_in_use_n if hi_t >= tension_in_use_n else shown
+        shown = self._invert(predictor, f_est, ctrl, k_neg)
+        lo_t = self._invert(predictor, f_est - tol, ctrl, k_neg)
+        hi_t = self._invert(predictor, f_est + tol, ctrl, k_neg)
+        # the strip's tension, conservatively for the gain: the one in use while the strip
+        # is consistent with it (or shows more), else the upper edge of what it shows
+        strip = tension_in_use_n if hi_t >= tension_in_use_n else hi_t
         ceiling = min(reported_n, strip)
         return Verdict(
             'disagree', t_s, reported_n,
@@ -681,21 +727,33 @@ class TensionCheck:
             _time.perf_counter() - start)
 
     def finish(self, verdict: Verdict) -> Verdict:
-        """Record a verdict (node thread): the disagreement's duration, the last one."""
+        """Record a verdict (node thread): the disagreement's duration, the last one.
+
+        A disagreement ends with an agreeing verdict (or the check off) or a new reading
+        (:meth:`note_reading`), not with an 'unseen' or 'pending' one: the strip ceasing
+        to show its resonance for a while says nothing for the reading it contradicted."""
         if verdict.state == 'disagree':
             if self._disagree_since is None:
                 self._disagree_since = verdict.time_s
-        else:
+        elif verdict.state in ('agree', 'off'):
             self._disagree_since = None
         self.last_verdict = verdict
         return verdict
 
+    @property
+    def disagreeing(self) -> bool:
+        """A disagreement stands (since its first verdict, for the reading in force)."""
+        return self._disagree_since is not None
+
     def reportable(self, verdict: Verdict) -> bool:
-        """True when a disagreement has lasted ``report_after_s`` (WARN on /diagnostics)."""
-        return verdict.state == 'disagree' and self._disagree_since is not None and \
+        """True when a disagreement has lasted ``report_after_s`` at the time of
+        ``verdict`` (a disagreeing one, or an 'unseen'/'pending' one while it stands):
+        WARN on /diagnostics."""
+        return verdict.state in ('disagree', 'unseen', 'pending') and \
+            self._disagree_since is not None and \
             verdict.time_s - self._disagree_since >= self.settings.report_after_s - 1e-9
 
-    def _invert(self, f_hz: float, ctrl: ControlSettings, k_neg: float) -> float:
+    def _invert(self, predictor, f_hz: float, ctrl: ControlSettings, k_neg: float) -> float:
         """Tension [N] in the configured range whose predicted resonance is f [Hz]:
         interpolated on the model's curve at 9 tensions (geometric steps of 18 % on
         400-1500 kgf; the curve is monotone and smooth, f ~ T^0.37: linear
@@ -703,7 +761,7 @@ class TensionCheck:
         it."""
         lo, hi = self.tension_range_n
         grid = np.geomspace(lo, hi, 9)
-        curve = self.predictor.curve(grid, ctrl, k_neg)
+        curve = predictor.curve(grid, ctrl, k_neg)
         ok = np.isfinite(curve)
         if np.count_nonzero(ok) < 2:
             return lo
@@ -746,10 +804,14 @@ class TensionSupervisor:
         self.reported = False
 
     @staticmethod
-    def build_predictor(params) -> ResonancePredictor:
-        """The model for a coil (0.5-6 s: run it in a worker)."""
+    def build_predictor(params, calibration=None):
+        """The model for a coil (0.5-6 s: run it in a worker); with a commissioning
+        calibration the calibrated one (:class:`CalibratedPredictor`)."""
         from .fem import build_fe_model
-        return ResonancePredictor(build_fe_model(params))
+        if calibration is None:
+            return ResonancePredictor(build_fe_model(params))
+        return CalibratedPredictor(ResonancePredictor(build_fe_model(
+            calibration.strip(params))), calibration)
 
     def set_predictor(self, predictor: ResonancePredictor, t_s: float) -> None:
         self.check.predictor = predictor
@@ -779,9 +841,23 @@ class TensionSupervisor:
         if self.settings.enabled:
             self.check.add_sample(w_m, t_s, k_ppf)
 
-    def on_reading(self, tension_n: float, t_s: float, schedule) -> None:
+    def on_reading(self, tension_n: float, t_s: float, schedule) -> bool:
+        """A valid reading; True when it restarted the check (a new tension: the caller
+        may prepare its limit and prediction, :meth:`prepare`, while the data gathers)."""
         if self.settings.enabled and self.check.note_reading(tension_n, t_s):
             schedule.hold_rises('tension cross-check pending: the reading changed')
+            return True
+        return False
+
+    def prepare(self, tension_n: float, k_ppf: float):
+        """A function computing the prediction for a new reading at the present gain
+        ahead of the verdict (cached by the predictor), or None."""
+        predictor, controls, k_neg = self.check.predictor, self.controls, self.k_neg
+        if predictor is None or controls is None:
+            return None
+        ctrl = ControlSettings(k_ppf, controls.filter_frequency_hz, controls.filter_damping,
+                               controls.k_int)
+        return lambda: predictor.fit_hz(tension_n, ctrl, k_neg)
 
     def waiting_for(self) -> str:
         """Why no verdict can be computed now ('' when one can)."""
@@ -808,8 +884,22 @@ class TensionSupervisor:
         if verdict.state == 'agree' and moved:
             # the reading changed while the verdict was computed: it says nothing now
             return 'hold', math.nan
-        self.verdict = self.check.finish(verdict)
+        finished = self.check.finish(verdict)
         self.reported = self.check.reportable(verdict)
+        standing = self.verdict
+        if verdict.state in ('unseen', 'pending') and self.check.disagreeing and \
+                standing is not None and standing.state == 'disagree':
+            # the disagreement stands (status and WARN keep it) until the strip agrees
+            # or the reading changes; the gain stays bounded by it
+            if not self.reported:
+                schedule.hold_rises(standing.message)
+                return 'hold', math.nan
+            return apply_verdict(schedule, standing)
+        self.verdict = finished
+        if verdict.state == 'disagree' and not self.reported:
+            # one verdict does not lower a gain the check confirmed: hold until it lasts
+            schedule.hold_rises(verdict.message)
+            return 'hold', math.nan
         return apply_verdict(schedule, verdict)
 
     def problem(self, schedule) -> str:
@@ -842,3 +932,142 @@ class TensionSupervisor:
                 'tension_check_data_since_s': round(self.check.since_s, 3),
                 'tension_check_k_ppf': round(v.k_ppf, 1),
                 'tension_check_compute_s': round(v.compute_s, 4)}
+
+
+CONTROLLER_SETTINGS = ('filter_frequency_hz', 'filter_damping', 'k_int')
+"""The controller parameters the prediction needs (the scheduler reads the first
+controller's)."""
+
+
+@dataclass(frozen=True)
+class CheckStep:
+    """What one :meth:`CrossCheckRunner.poll` asks of the scheduler: ``kind`` 'fall'
+    (lower the gain at once to the limit of ``tension_n`` [N], then compute it exactly)
+    or 'hold' (nothing to do); ``logs``: (severity 'info'|'warn'|'error', text) to log."""
+
+    kind: str = 'hold'
+    tension_n: float = math.nan
+    logs: tuple = ()
+
+
+class CrossCheckRunner:
+    """The cross-check in the gain scheduler node, ROS-free: a :class:`TensionSupervisor`
+    whose heavy work runs through ``submit(fn, *args) -> Future`` (the node's worker
+    thread): the strip model per coil (0.5-6 s; the calibrated one when the schedule has
+    a commissioning calibration, rebuilt when it is loaded or removed), each verdict
+    (20-300 ms), and the prediction for a new reading (computed while the data gathers, so
+    an agreeing verdict raises the gain without delay).
+
+    The node calls :meth:`on_gap` per gap sample, :meth:`on_reading` per valid reading,
+    :meth:`set_controls` with the first controller's filter and integral settings,
+    :meth:`set_settings` / :meth:`new_coil` on a change, and :meth:`poll` on its timer.
+    ``problem`` is the WARN text of the check ('' when none), ``model_problem`` the
+    reason the model could not be built.  While the check is on and no verdict has
+    agreed, rises are held (the reading alone never raises the gain).
+    """
+
+    def __init__(self, settings: TensionCheckSettings, tension_range_n: tuple,
+                 k_neg: float, submit, params, schedule):
+        self.supervisor = TensionSupervisor(settings, tension_range_n=tension_range_n)
+        self.supervisor.k_neg = float(k_neg)
+        self._submit = submit
+        self._model = None  # Future of the coil's ResonancePredictor
+        self._verdict = None  # Future of the verdict being computed
+        self._calibration = schedule.limits.calibration  # the model the predictor is of
+        self.problem = ''
+        self.model_problem = ''
+        if self.enabled:
+            schedule.hold_rises('tension cross-check pending')
+            self._build(params)
+
+    def _build(self, params) -> None:
+        self._model = self._submit(TensionSupervisor.build_predictor, params,
+                                   self._calibration)
+
+    @property
+    def enabled(self) -> bool:
+        return self.supervisor.enabled
+
+    def set_settings(self, settings: TensionCheckSettings, k_neg: float, schedule) -> None:
+        """New rules; switched off, the ceiling goes (the reading's rules alone);
+        switched on, rises wait for a verdict again."""
+        sup, was = self.supervisor, self.supervisor.enabled
+        sup.k_neg = float(k_neg)
+        sup.set_settings(settings)
+        if was and not sup.enabled:
+            schedule.set_ceiling(None)
+            self.problem = ''
+        elif sup.enabled and not was:
+            schedule.hold_rises('tension cross-check pending')
+            if sup.check.predictor is None and self._model is None:
+                self._build(schedule.params)
+
+    def new_coil(self, params) -> None:
+        """A new coil (or calibration): no verdict until its model is built."""
+        self.supervisor.check.predictor = None
+        if self.enabled:
+            self._build(params)
+
+    def on_gap(self, w_m, t_s: float, k_ppf: float) -> None:
+        """One gap sample: displacements [m] per channel at t [s] under K_PPF [N/m]."""
+        self.supervisor.on_gap(w_m, t_s, k_ppf)
+
+    def on_reading(self, tension_n: float, t_s: float, schedule) -> bool:
+        """A valid reading [N] at t [s]; True when it is a new tension (the check starts
+        again; its prediction is being computed, the caller may prepare its limit)."""
+        sup = self.supervisor
+        if not sup.on_reading(tension_n, t_s, schedule):
+            return False
+        warm = sup.prepare(tension_n, schedule.k_applied)
+        if warm is not None:
+            self._submit(warm)
+        return True
+
+    def set_controls(self, values, k_ppf: float, t_s: float) -> None:
+        """The first controller's (filter_frequency_hz, filter_damping, k_int)
+        (CONTROLLER_SETTINGS); ValueError when out of range."""
+        self.supervisor.set_controls(ControlSettings(float(k_ppf), *map(float, values)), t_s)
+
+    def poll(self, t_s: float, schedule) -> CheckStep:
+        """The model once built, a verdict when due, its effect on the schedule."""
+        sup, logs = self.supervisor, []
+        if schedule.limits.calibration is not self._calibration:  # loaded or removed
+            self._calibration = schedule.limits.calibration
+            self.new_coil(schedule.params)
+        if self._model is not None and self._model.done():
+            future, self._model = self._model, None
+            try:
+                sup.set_predictor(future.result(), t_s)
+                self.model_problem = ''
+            except Exception as exc:  # noqa: BLE001 - a failed build must not stop the node
+                self.model_problem = f'tension cross-check model failed: {exc}'
+                logs.append(('error', self.model_problem))
+        if not sup.enabled:
+            return CheckStep(logs=tuple(logs))
+        if self._verdict is None:
+            job = sup.job(t_s, schedule)
+            if job is not None:
+                self._verdict = self._submit(job)
+            return CheckStep(logs=tuple(logs))
+        if not self._verdict.done():
+            return CheckStep(logs=tuple(logs))
+        future, self._verdict = self._verdict, None
+        try:
+            verdict = future.result()
+        except Exception as exc:  # noqa: BLE001 - a failed fit: the next one may succeed
+            logs.append(('error', f'tension cross-check failed: {exc}'))
+            return CheckStep(logs=tuple(logs))
+        kind, tension = sup.on_result(verdict, schedule)
+        problem = sup.problem(schedule)
+        if problem and problem != self.problem:
+            logs.append(('warn', problem))
+        elif not problem and self.problem:
+            logs.append(('info', verdict.message))
+        self.problem = problem
+        if verdict.state == 'disagree':
+            schedule.event = verdict.message
+        return CheckStep(kind, tension, tuple(logs))
+
+    def status(self) -> dict:
+        """Values for /strip/schedule (tension_check, resonance_hz, ...)."""
+        return self.supervisor.status()

@@ -637,6 +637,63 @@ def simulated_broadband_db(sim, settings, duration_s: float = 14.0, cutoff_hz: f
             'peak_force_n': peak_force, 'contact': bool(sample.contact)}
 
 
+def closed_loop_run(sim, tension_n: float, tuning, tones, seconds: float,
+                    k_int: float = 5000.0, line_speed_m_s: float = 2.0, force_n=None,
+                    speed_ramp=None, on_sample=None) -> np.ndarray:
+    """The core plant (simulation.StripSimulation) from rest at time 0 with five
+    ChannelControllers of ``tuning`` (None: control off) and, when ``tones`` (one
+    ToneSettings per channel) is given, their roll-tone rejectors; the line speed
+    ``line_speed_m_s`` [m/s] sets the plant's eccentricity and the rejectors' tone.
+
+    ``force_n`` (steps, n) is added to the commands (a disturbance at the actuators);
+    ``speed_ramp`` = (t0, t1, v0, v1) ramps the speed [s, m/s]; ``on_sample(t, w)``
+    is called with each sample's displacement [m] (e.g. the instability guard).
+    Returns the sensors' true displacements (steps, n) [m]."""
+    from .control import ChannelController, ChannelSettings
+    dt = sim.config.sample_period_s
+    n = sim.n_act
+    sim.reset()
+    sim.set_tension(tension_n)
+    sim.step_index = 0  # time from 0 and the roll from phase 0: runs comparable sample by
+    sim._eccentricity_phase_rad = 0.0  # sample (the same noise and tone in each)
+    sim.command_time_s[:] = -math.inf
+    f = sim.set_line_speed(line_speed_m_s)
+    chans = []
+    if tuning is not None:
+        settings = ChannelSettings(k_ppf=tuning.k_ppf, filter_damping=tuning.filter_damping,
+                                   filter_frequency_hz=tuning.filter_frequency_hz,
+                                   k_int=k_int)
+        chans = [ChannelController(settings, None if tones is None else tones[i])
+                 for i in range(n)]
+
+    def follow(frequency_hz):
+        for c in chans:
+            if c.tone is not None:
+                c.set_tone_frequency(frequency_hz)
+    follow(f)
+    steps = int(round(seconds / dt))
+    out = np.empty((steps, n))
+    ids = list(range(1, n + 1))
+    sample = sim.current_sample()
+    for k in range(steps):
+        t = k * dt
+        if speed_ramp is not None and speed_ramp[0] <= t <= speed_ramp[1]:
+            t0, t1, v0, v1 = speed_ramp
+            follow(sim.set_line_speed(v0 + (v1 - v0) * (t - t0) / (t1 - t0)))
+        w = sim.config.nominal_gap_m - sample.gaps_m
+        u = np.array([c.step(float(w[i]), dt) for i, c in enumerate(chans)]) if chans \
+            else np.zeros(n)
+        if force_n is not None:
+            u = u + force_n[k]
+        if chans or force_n is not None:
+            sim.set_command(ids, u)
+        sample = sim.step()
+        out[k] = sample.displacement_m
+        if on_sample is not None:
+            on_sample(t, w)
+    return out
+
+
 def tone_stability(tuner: BroadbandTuner, tension_n: float, k_crit: float, margin: float,
                    tone_settings, tone_hz=(1.0, 3.0, 5.0, 7.5), gain_fractions=(0.5, 1.0),
                    methods=TUNINGS) -> list:

@@ -77,6 +77,9 @@ def _channel_vars(n: int) -> list[Var]:
             'largest |force| in the window in % of the force limit'),
         Var(ch + ('State',), 'String', (src, 'state'), description='controlling | saturated | '
             'waiting | off | faulted | no data'),
+        Var(ch + ('ControlMode',), 'String', (src, 'control_mode'),
+            description='vibration+flatness | vibration | flatness | off | unknown: the '
+            "operator's mode of this channel (SetVibrationControl, SetFlatnessControl)"),
         Var(ch + ('Health',), 'Int32', (src, 'health'), description='NAMUR NE 107: 0 NORMAL, '
             '1 FAILURE, 2 CHECK_FUNCTION, 3 OFF_SPEC, 4 MAINTENANCE_REQUIRED'),
         Var(ch + ('HealthName',), 'String', (src, 'health_name')),
@@ -161,6 +164,9 @@ METHODS = {
     'SetFlatnessControl': ([('Enable', 'Boolean')], 'flatness (integral) control on/off'),
     'AcknowledgeAlarms': ([], 'acknowledge every unacknowledged alarm'),
     'ResetFaults': ([], 'reset latched faults (contact, guard, timed-out channels)'),
+    'StartRecording': ([('Name', 'String')], 'start a named recording of the whole line (a '
+                       'plain folder name; empty: named_<date_time>)'),
+    'StopRecording': ([], 'stop the open named recording'),
     'SetStripData': ([('Width', 'Double'), ('Thickness', 'Double'), ('Tension', 'Double'),
                       ('LineSpeed', 'Double')],
                      'coil set-up data from the line PLC or Level 2 [m, m, N, m/s]'),

@@ -21,45 +21,22 @@ import threading
 import time
 from pathlib import Path
 
-from . import model
-from .server import CommandError, ServerConfig, Snapshot, StripOpcServer
+from .commands import CommandError, OperatorCommands, TrendRings, server_health
+from .parameters import PARAMETERS
+from .server import ServerConfig, Snapshot, StripOpcServer
 
 log = logging.getLogger('strip_opcua')
 
-# name: (default, description)
-PARAMETERS = {
-    'host': ('127.0.0.1', 'address to bind (127.0.0.1: this machine only)'),
-    'port': (4840, 'TCP port (4840 is the OPC UA default)'),
-    'security_policies': (['Basic256Sha256_SignAndEncrypt'],
-                          'endpoint security: Basic256Sha256_SignAndEncrypt, '
-                          'Basic256Sha256_Sign, Aes256Sha256RsaPss_SignAndEncrypt, None'),
-    'allow_anonymous': (False, 'accept anonymous sessions (as viewers)'),
-    'pki_dir': ('opcua/pki', 'own certificate (own/), trusted/ and rejected/ client '
-                'certificates'),
-    'users_file': ('opcua/users.yaml', 'logins and roles (strip-opcua-user)'),
-    'stale_after_s': (1.0, 'values turn Bad_NoCommunication when their ROS source is older '
-                      'than this [s] (wall clock)'),
-    'refresh_period_s': (0.1, 'address space refresh period [s]'),
-    'tension_source': ('scenario', 'scenario: SetStripData is refused (the scenario or the '
-                       'tension meter publishes /strip/tension); opcua: SetStripData publishes '
-                       'it'),
-    'tension_min_n': (3922.66, "lowest tension SetStripData accepts [N] (the scheduler's)"),
-    'tension_max_n': (14709.98, "highest tension SetStripData accepts [N] (the scheduler's)"),
-    'controller_nodes': (['/strip_ppf_controller'], 'controller node names (their command '
-                         'services)'),
-    'plant_node': ('/strip_sim', 'plant node name (reset service)'),
-    'scheduler_node': ('/gain_scheduler', 'gain scheduler node name ("" = none)'),
-    'status_node': ('/strip_status', 'line status node name (acknowledge service)'),
-    'service_timeout_s': (5.0, 'wall time to wait for a command service [s]'),
-}
-
 
 class RosSide:
-    """The rclpy node: latest line status and trend blocks, command services, publishers."""
+    """The rclpy node: latest line status and trend blocks, command services, publishers;
+    the methods' logic is commands.OperatorCommands."""
 
     def __init__(self, node):
         from diagnostic_msgs.msg import DiagnosticArray
+        from rcl_interfaces.srv import SetParameters
         from std_msgs.msg import Float64, Float64MultiArray
+        from std_srvs.srv import SetBool, Trigger
 
         from strip_ros_common import qos, topics
         self.node = node
@@ -67,32 +44,25 @@ class RosSide:
         self._lock = threading.Lock()
         self._line_status = None
         self._line_status_wall = math.nan
-        self._trends: dict[int, tuple] = {}
-        self._rings: dict[int, tuple] = {}
+        self.rings = TrendRings()
         node.create_subscription(DiagnosticArray, topics.LINE_STATUS, self._on_line_status,
                                  qos.latched())
         node.create_subscription(Float64MultiArray, topics.GAP_TREND, self._on_trend,
                                  qos.events(depth=10))
-        self.tension_pub = node.create_publisher(Float64, topics.TENSION, qos.latched())
-        true_topic = getattr(topics, 'TENSION_TRUE', None)
-        self.tension_true_pub = (node.create_publisher(Float64, true_topic, qos.latched())
-                                 if true_topic else None)
-        self.coil_pub = node.create_publisher(Float64MultiArray, topics.COIL, qos.latched())
-        self.speed_pub = node.create_publisher(Float64, topics.LINE_SPEED, qos.latched())
+        publish = {}  # SetStripData's topics (TENSION_TRUE: the simulated plant's tension)
+        for key, msg_type, topic in (('coil', Float64MultiArray, topics.COIL),
+                                     ('tension', Float64, topics.TENSION),
+                                     ('tension_true', Float64, topics.TENSION_TRUE),
+                                     ('line_speed', Float64, topics.LINE_SPEED)):
+            pub = node.create_publisher(msg_type, topic, qos.latched())
+            publish[key] = lambda value, pub=pub, t=msg_type: pub.publish(t(data=value))
         self.diag_pub = node.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, qos.events())
+        self.commands = OperatorCommands(self.p, self._call, publish, self._latest_status,
+                                         node.get_logger().info)
+        self._types = {'SetBool': SetBool, 'Trigger': Trigger, 'SetParameters': SetParameters}
         self._clients = {}
-        # every command service's client made now, matched long before an operator calls
-        from std_srvs.srv import SetBool, Trigger
-        for n in self.p['controller_nodes']:
-            for service in ('set_vibration_control', 'set_flatness_control'):
-                self._client(SetBool, f'{n}/{service}')
-            self._client(Trigger, f'{n}/reset_faults')
-        for name in (self.p['plant_node'] + '/reset', self.p['status_node'] +
-                     '/acknowledge_alarms') + ((self.p['scheduler_node'] + '/reset_guard',)
-                                                if self.p['scheduler_node'] else ()):
-            self._client(Trigger, name)
-        self.last_command = ''
-        self.sessions_note = ''
+        for kind, name in self.commands.services():  # matched long before an operator calls
+            self._client(kind, name)
         node.create_timer(1.0, self._publish_diagnostics)
 
     # --- inputs -------------------------------------------------------------------------
@@ -107,9 +77,11 @@ class RosSide:
         with self._lock:
             self._line_status, self._line_status_wall = doc, time.time()
 
-    def _on_trend(self, msg) -> None:
-        import numpy as np
+    def _latest_status(self):
+        with self._lock:
+            return self._line_status
 
+    def _on_trend(self, msg) -> None:
         from strip_ros_common.trend import decode_trend
         try:
             blocks = decode_trend(msg)
@@ -119,33 +91,37 @@ class RosSide:
                                            throttle_duration_sec=5.0)
             return
         now = time.time()
-        n = model.TREND_SAMPLES
         with self._lock:
-            for channel, start, gaps, forces in blocks:
-                ring = self._rings.get(channel)
-                if ring is None or start < ring[0]:
-                    ring = (start, np.full(n, np.nan), np.full(n, np.nan))
-                g = np.concatenate([ring[1], gaps])[-n:]
-                f = np.concatenate([ring[2], forces])[-n:]
-                first = start + (len(gaps) - n) * period
-                self._rings[channel] = (start, g, f)
-                self._trends[channel] = (first, period, g, f, now)
+            self.rings.add(blocks, period, now)
 
     def snapshot(self) -> Snapshot:
         with self._lock:
-            return Snapshot(self._line_status, self._line_status_wall, dict(self._trends),
+            return Snapshot(self._line_status, self._line_status_wall, dict(self.rings.trends),
                             time.time())
 
     # --- commands -------------------------------------------------------------------------
-    def _client(self, srv_type, name: str):
-        key = (srv_type, name)
+    async def call(self, name: str, *args) -> str:
+        return await self.commands.call(name, *args)
+
+    def _client(self, kind: str, name: str):
+        key = (kind, name)
         if key not in self._clients:
-            self._clients[key] = self.node.create_client(srv_type, name)
+            self._clients[key] = self.node.create_client(self._types[kind], name)
         return self._clients[key]
 
-    async def _call(self, srv_type, name: str, request, required: bool = True):
-        """(success, message) of one service call; CommandError when it is not there."""
-        cli = self._client(srv_type, name)
+    def _request(self, kind: str, fields: dict):
+        if kind != 'SetParameters':
+            return self._types[kind].Request(**fields)
+        from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+        return self._types[kind].Request(parameters=[Parameter(name=name, value=ParameterValue(
+            type=ParameterType.PARAMETER_STRING, string_value=value))
+            for name, value in fields['parameters'].items()])
+
+    async def _call(self, kind: str, name: str, fields: dict, required: bool = True):
+        """One service call as commands.OperatorCommands expects it: (success, message) of
+        a std_srvs call, [(successful, reason)] of SetParameters; CommandError when the
+        service is not there (None if not required)."""
+        cli = self._client(kind, name)
         timeout = self.p['service_timeout_s']
         # an optional service (a node that may not offer it) is looked for briefly
         end = time.monotonic() + (timeout if required else min(timeout, 0.5))
@@ -156,109 +132,28 @@ class RosSide:
                 raise CommandError('BadNotConnected', f'service {name} not available '
                                    f'within {timeout:g} s')
             await asyncio.sleep(0.02)
-        future = cli.call_async(request)
+        future = cli.call_async(self._request(kind, fields))
         while not future.done():
             if time.monotonic() > end + timeout:
                 raise CommandError('BadTimeout', f'no answer from {name} within {timeout:g} s')
             await asyncio.sleep(0.005)
         res = future.result()
+        if kind == 'SetParameters':
+            return [(r.successful, r.reason) for r in res.results]
         return res.success, res.message
-
-    async def call(self, name: str, *args) -> str:
-        from std_srvs.srv import SetBool, Trigger
-        self.node.get_logger().info(f'OPC UA command {name}{args}')
-        self.last_command = f'{name}{args}'
-        if name in ('SetVibrationControl', 'SetFlatnessControl'):
-            if len(args) != 1 or not isinstance(args[0], bool):
-                raise CommandError('BadTypeMismatch', f'{name} takes one Boolean, got {args!r}')
-            service = 'set_vibration_control' if name == 'SetVibrationControl' else \
-                'set_flatness_control'
-            return await self._on_every(SetBool, service, SetBool.Request(data=args[0]))
-        if name == 'AcknowledgeAlarms':
-            ok, text = await self._call(Trigger, self.p['status_node'] + '/acknowledge_alarms',
-                                        Trigger.Request())
-            if not ok:
-                raise CommandError('BadInvalidState', text)
-            return text
-        if name == 'ResetFaults':
-            return await self._reset_faults()
-        if name == 'SetStripData':
-            return self._set_strip_data(*args)
-        raise CommandError('BadMethodInvalid', f'unknown method {name}')
-
-    async def _on_every(self, srv_type, service: str, request) -> str:
-        results = []
-        for node_name in self.p['controller_nodes']:
-            ok, text = await self._call(srv_type, f'{node_name}/{service}', request)
-            if not ok:
-                raise CommandError('BadInvalidState', f'{node_name}: {text}')
-            results.append(f'{node_name}: {text}')
-        return '; '.join(results)
-
-    async def _reset_faults(self) -> str:
-        from std_srvs.srv import Trigger
-        done, refused = [], []
-        targets = []
-        with self._lock:
-            alarms = [e for name, e in (self._line_status or {}).items()
-                      if name.startswith('alarm: ')]
-        # the plant's reset puts the simulated strip at rest: only for a latched contact
-        if any(e.get('source', '').startswith('strip_sim') and e.get('active') == 'true'
-               and 'contact' in e.get('_message', '') for e in alarms):
-            targets.append(self.p['plant_node'] + '/reset')
-        if self.p['scheduler_node']:
-            targets.append(self.p['scheduler_node'] + '/reset_guard')
-        targets += [n + '/reset_faults' for n in self.p['controller_nodes']]
-        for target in targets:
-            answer = await self._call(Trigger, target, Trigger.Request(), required=False)
-            if answer is None:
-                continue
-            (done if answer[0] else refused).append(f'{target}: {answer[1]}')
-        if refused:
-            raise CommandError('BadInvalidState', '; '.join(refused))
-        return '; '.join(done) or 'no latched fault to reset'
-
-    def _set_strip_data(self, *args) -> str:
-        from std_msgs.msg import Float64, Float64MultiArray
-        if self.p['tension_source'] != 'opcua':
-            raise CommandError('BadInvalidState', 'SetStripData is refused: line.tension_source '
-                               'is "scenario" (set it to "opcua" to let the PLC set the strip '
-                               'data)')
-        if len(args) != 4:
-            raise CommandError('BadArgumentsMissing', f'SetStripData takes 4 values (width m, '
-                               f'thickness m, tension N, line speed m/s), got {len(args)}')
-        try:
-            w, h, t, v = model.validate_strip_data(
-                *args, tension_range_n=(self.p['tension_min_n'], self.p['tension_max_n']))
-        except TypeError as exc:
-            raise CommandError('BadTypeMismatch', str(exc)) from None
-        except ValueError as exc:
-            raise CommandError('BadOutOfRange', str(exc)) from None
-        self.coil_pub.publish(Float64MultiArray(data=[w, h]))
-        self.tension_pub.publish(Float64(data=t))
-        if self.tension_true_pub is not None:  # simulation: the plant follows it
-            self.tension_true_pub.publish(Float64(data=t))
-        self.speed_pub.publish(Float64(data=v))
-        text = f'strip {w:g} m x {h * 1e3:g} mm, tension {t:.1f} N, line speed {v:g} m/s'
-        self.node.get_logger().info(f'SetStripData: {text}')
-        return text
 
     def _publish_diagnostics(self) -> None:
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
         with self._lock:
             age = time.time() - self._line_status_wall
-        if not age <= self.p['stale_after_s']:
-            level, message = 1, ('no /strip/line_status yet' if math.isnan(age) else
-                                 f'/strip/line_status {age:.1f} s old: values Bad')
-        else:
-            level, message = 0, 'serving'
+        level, message = server_health(age, self.p['stale_after_s'])
         arr = DiagnosticArray()
         arr.header.stamp = self.node.get_clock().now().to_msg()
         arr.status.append(DiagnosticStatus(
             level=bytes([level]), name=f'{self.node.get_name()}: server',
             hardware_id='strip_opcua', message=message, values=[
                 KeyValue(key='endpoint', value=self.endpoint),
-                KeyValue(key='last_command', value=self.last_command)]))
+                KeyValue(key='last_command', value=self.commands.last_command)]))
         self.diag_pub.publish(arr)
 
     endpoint = ''
@@ -329,10 +224,7 @@ def main(args=None) -> int:
         for name, (default, text) in PARAMETERS.items():
             node.declare_parameter(name, default, descriptor(name, default, text,
                                                              read_only=True))
-        ros = RosSide(node)
-        if ros.p['tension_source'] not in ('scenario', 'opcua'):
-            raise ValueError(f'tension_source must be scenario or opcua, got '
-                             f'{ros.p["tension_source"]!r}')
+        ros = RosSide(node)  # ValueError for a tension_source other than scenario, opcua
         config_from(ros.p)  # validate before serving
         executor = EventsExecutor()
         executor.add_node(node)

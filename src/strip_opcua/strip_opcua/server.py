@@ -25,6 +25,7 @@ from cryptography.hazmat.primitives.serialization import Encoding
 from cryptography.x509.oid import ExtendedKeyUsageOID
 
 from . import model
+from .commands import CommandError
 from .users import UserStore
 
 log = logging.getLogger('strip_opcua')
@@ -192,14 +193,6 @@ class Snapshot:
     trends: dict = field(default_factory=dict)  # channel -> (start_s, period_s, gaps, forces,
     #                                                         received time.time())
     now_wall: float = math.nan
-
-
-class CommandError(Exception):
-    """A refused command: status code name (e.g. 'BadOutOfRange') and reason."""
-
-    def __init__(self, code: str, reason: str):
-        super().__init__(reason)
-        self.code, self.reason = code, reason
 
 
 class StripOpcServer:

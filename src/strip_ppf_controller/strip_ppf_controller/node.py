@@ -17,13 +17,16 @@ from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension
-from strip_model.channel_supervision import InputSupervisor, SupervisedChannel, SupervisionRules
+from std_msgs.msg import Float64, Float64MultiArray, MultiArrayDimension
+from strip_model.channel_supervision import (InputSupervisor, LineSpeedFollower,
+                                             SupervisedChannel, SupervisionRules,
+                                             tone_settings)
 from strip_model.control import ChannelController, ChannelSettings
 from strip_model.controller_schema import CONTROLLER_SCHEMA
 from strip_model.line_status import TrendBuffer
 
 from strip_ros_common import qos, topics
+from strip_ros_common.commands import OperatorCommands
 from strip_ros_common.main import run_node
 from strip_ros_common.params import declare_schema
 from strip_ros_common.status_keys import Controller as Keys, controller_status_name
@@ -57,8 +60,10 @@ class PpfControllerNode(Node):
         values = self._values = self.params.values
         numbers = [values['channel']] if values['channel'] else sorted(values['channels'])
         now = time.monotonic()
-        self.channels = [SupervisedChannel(n, ChannelController(channel_settings(values, n)),
+        self.channels = [SupervisedChannel(n, ChannelController(channel_settings(values, n),
+                                                                tone_settings(values, n)),
                                            last_good_wall=now) for n in numbers]
+        self.line_speed = LineSpeedFollower(values)
         self._names = [f'actuator_{n}' for n in numbers]
         block = values['trend_block_samples']
         self._trends = [TrendBuffer(block) for _ in numbers] if block else []
@@ -81,10 +86,16 @@ class PpfControllerNode(Node):
         events = SubscriptionEventCallbacks(deadline=self._on_deadline_missed)
         self._gap_sub = self.create_subscription(JointState, topics.GAPS, self._on_gaps,
                                                  qos.control_stream(), event_callbacks=events)
+        self.create_subscription(Float64, topics.LINE_SPEED, self._on_line_speed,
+                                 qos.latched())
         watchdog_s = max(0.005, min(0.05, values['input_timeout_s'] / 4))
         self._watchdog = self.create_timer(watchdog_s, self._check_inputs, clock=self._steady)
         self._diag_timer = self.create_timer(values['diagnostics_period_s'],
                                              self._publish_diagnostics, clock=self._steady)
+        commands = OperatorCommands(self, after=lambda changed: self._publish_diagnostics())
+        commands.set_bool('set_vibration_control', self.supervisor.set_vibration_control)
+        commands.set_bool('set_flatness_control', self.supervisor.set_flatness_control)
+        commands.trigger('reset_faults', self.supervisor.reset_faults)
         self.get_logger().info(
             f'PPF controller for channels {numbers}: k_ppf {values["k_ppf"]:g} N/m, '
             f'filter {values["filter_frequency_hz"]:g} Hz / {values["filter_damping"]:g}, '
@@ -103,6 +114,7 @@ class PpfControllerNode(Node):
                        if getattr(new, f) != getattr(old, f)}
             if changes:
                 ch.controller.configure(**changes)
+        self.line_speed.configure(self._values, self.channels, changed)
         if any(name in RULE_PARAMETERS for name in changed):
             self.supervisor.rules = self._rules(self.supervisor.rules.sim_time)
         if not changed:
@@ -114,6 +126,12 @@ class PpfControllerNode(Node):
             self.get_logger().info(text)
 
     # --- control path ------------------------------------------------------------------
+    def _on_line_speed(self, msg: Float64) -> None:
+        """A line speed [m/s]: every hosted channel's tone rejector follows f = v / (pi D)."""
+        problem = self.line_speed.update(msg.data, self.channels)
+        if problem:
+            self.get_logger().error(problem, throttle_duration_sec=5.0)
+
     def _gaps(self, msg: JointState) -> list[float]:
         """The hosted channels' gaps [m] from a sample (NaN where one is missing)."""
         key, index = self._gap_index_cache
@@ -209,6 +227,7 @@ class PpfControllerNode(Node):
         arr.header.stamp = self.get_clock().now().to_msg()
         now = time.monotonic()
         for ch, level, message in self.supervisor.report():
+            level, message = self.line_speed.adjust(ch, level, message)
             ctrl = ch.controller
             s = ctrl.settings
             values = {Keys.K_PPF: s.k_ppf, Keys.FILTER_FREQUENCY_HZ: s.filter_frequency_hz,
@@ -218,6 +237,11 @@ class PpfControllerNode(Node):
                       Keys.DISPLACEMENT_M: ch.displacement_m,
                       Keys.SECONDS_SINCE_GOOD_SAMPLE: round(now - ch.last_good_wall, 3),
                       Keys.FILTER_RESTARTS: ctrl.restarts,
+                      Keys.VIBRATION_CONTROL: str(ctrl.vibration_on).lower(),
+                      Keys.FLATNESS_CONTROL: str(ctrl.flatness_on).lower(),
+                      Keys.FAULT_LATCHED: str(ch.latched).lower(),
+                      Keys.TONE_FREQUENCY_HZ: ctrl.tone.frequency_hz,
+                      Keys.TONE_AMPLITUDE_N: round(abs(ctrl.tone.theta), 6),
                       **{key: ch.counts[key] for key in Keys.COUNTS}}
             arr.status.append(DiagnosticStatus(
                 level=LEVELS[level], name=controller_status_name(self.get_name(), ch.number),

@@ -70,7 +70,7 @@ CHANNEL_STATE = 'state'                     # controlling | saturated | faulted 
 #                                             off | no data
 STALE = 'stale'                             # true: no trend block within stale_after_s
 SAMPLES = 'samples'
-# (VIBRATION_RMS_M, HEALTH, HEALTH_NAME as above)
+# (VIBRATION_RMS_M, CONTROL_MODE: the channel's own, HEALTH, HEALTH_NAME as above)
 
 # keys of each alarm status (level = severity: 1 WARN, 2 ERROR, 3 STALE)
 ALARM_SOURCE = 'source'
@@ -93,6 +93,7 @@ class Plant:
     REALTIME_FACTOR = 'realtime_factor'
     TENSION_N = 'tension_n'
     TENSION_KGF = 'tension_kgf'
+    TENSION_READING_N = 'tension_reading_n'  # what the plant's tension meter reports
     ACTUATOR_MODEL = 'actuator_model'
     NEGATIVE_STIFFNESS_N_PER_M = 'negative_stiffness_n_per_m'
     K_CRIT_IDEAL_N_PER_M = 'k_crit_ideal_n_per_m'
@@ -135,12 +136,17 @@ class Controller:
     DISPLACEMENT_M = 'displacement_m'
     SECONDS_SINCE_GOOD_SAMPLE = 'seconds_since_good_sample'
     FILTER_RESTARTS = 'filter_restarts'
+    TONE_FREQUENCY_HZ = 'tone_frequency_hz'     # roll tone followed [Hz], 0: no line speed
+    TONE_AMPLITUDE_N = 'tone_amplitude_n'       # amplitude of the tone force |Theta| [N]
     SAMPLES = 'samples'
     BAD_SAMPLES = 'bad_samples'
     STALE_SAMPLES = 'stale_samples'
     TIME_RESETS = 'time_resets'
     SATURATED_SAMPLES = 'saturated_samples'
     DEADLINE_MISSED = 'deadline_missed'
+    VIBRATION_CONTROL = 'vibration_control'  # true | false: the operator's mode
+    FLATNESS_CONTROL = 'flatness_control'    # true | false
+    FAULT_LATCHED = 'fault_latched'          # true: output zero until ~/reset_faults
     COUNTS = (SAMPLES, BAD_SAMPLES, STALE_SAMPLES, TIME_RESETS, SATURATED_SAMPLES,
               DEADLINE_MISSED)
     """The counters of a channel (each a non-negative integer)."""
@@ -173,6 +179,70 @@ class Scheduler:
     GUARD_SAMPLES = 'guard_samples'
     CONTROLLERS_ACKED = 'controllers_acked'
     G_M_PER_N = 'g_m_per_n'
+    TUNING = 'tuning'                           # broadband | paper
+    FILTER_FREQUENCY_HZ = 'filter_frequency_hz'  # the tuning's filter, or 'controllers'
+    FILTER_DAMPING = 'filter_damping'           # (their own filter: paper, or not yet)
+    PREDICTED_BROADBAND_DB = 'predicted_broadband_db'  # 0-50 Hz vs control off, or 'none'
+    # the tension cross-check (strip_model.tension_check.TensionSupervisor.status)
+    TENSION_CHECK = 'tension_check'  # agree | disagree | pending | unseen | off
+    TENSION_CHECK_MESSAGE = 'tension_check_message'
+    RESONANCE_HZ = 'resonance_hz'  # first resonance measured in the gaps
+    RESONANCE_PREDICTED_HZ = 'resonance_predicted_hz'  # the model's, at the reading
+    RESONANCE_TOLERANCE_HZ = 'resonance_tolerance_hz'
+    TENSION_SHOWN_N = 'tension_shown_n'  # the tension whose resonance the strip shows
+    TENSION_CEILING_N = 'tension_ceiling_n'  # highest tension the gain may follow, or none
+    TENSION_CHECK_TIME_S = 'tension_check_time_s'
+    TENSION_CHECK_DATA_SINCE_S = 'tension_check_data_since_s'
+    TENSION_CHECK_K_PPF = 'tension_check_k_ppf'
+    TENSION_CHECK_COMPUTE_S = 'tension_check_compute_s'
+
+
+class Command:
+    """Keys of an operator command record (``/strip/operator_commands``).
+
+    Status name ``<node name>: command``, hardware id = the node's full name; level OK
+    when the command was done, WARN when it was refused (message = the reason).
+    """
+
+    NAME_SUFFIX = ': command'
+    COMMAND = 'command'        # e.g. set_vibration_control(false)
+    SERVICE = 'service'        # the service's full name
+    SUCCESS = 'success'        # true | false
+    CHANGED = 'changed'        # true: the command changed something
+    LINE_TIME_S = 'line_time_s'
+
+
+class Recorder:
+    """The recorder's status on ``/diagnostics`` (strip-bag record, docs/bag.md).
+
+    Besides its counters it gives, per recorded topic, the number of publishers its
+    subscription has matched (key ``PUBLISHERS_PREFIX + topic``) and whether a message
+    came in on it (``HEARD_PREFIX + topic``: true/false), published again at once when
+    one changes: a lockstep plant holds its first step until the recorder receives every
+    stream of the loop (docs/plant.md, lockstep.wait_for_recording_s).
+    """
+
+    NAME = 'strip_bag: recorder'
+    HARDWARE_ID = 'strip_bag'
+    TOPICS = 'topics'
+    RECEIVED = 'received'
+    WRITTEN = 'written'
+    DROPPED = 'dropped'
+    NAMED_RECORDING = 'named_recording'  # the open named recording's folder, or 'none'
+    PUBLISHERS_PREFIX = 'publishers '
+    HEARD_PREFIX = 'heard '
+
+
+def recorder_streams(values: dict) -> dict[str, tuple[int, bool]]:
+    """Topic -> (publishers matched, a message heard) from the recorder's key values."""
+    n = len(Recorder.PUBLISHERS_PREFIX)
+    return {key[n:]: (int(value), values.get(Recorder.HEARD_PREFIX + key[n:]) == 'true')
+            for key, value in values.items()
+            if key.startswith(Recorder.PUBLISHERS_PREFIX) and value.isdigit()}
+
+
+def command_status_name(node_name: str) -> str:
+    return f'{node_name}{Command.NAME_SUFFIX}'
 
 
 def keys_of(group) -> tuple[str, ...]:

@@ -49,6 +49,12 @@ LINE_STATUS = '/strip/line_status'
 """diagnostic_msgs/DiagnosticArray, 10 Hz, latched: the line status for HMIs (keys in
 strip_ros_common.status_keys): a 'line' status, one per channel, one per alarm."""
 
+OPERATOR_COMMANDS = '/strip/operator_commands'
+"""diagnostic_msgs/DiagnosticStatus, one per operator command a node answered (its
+services set_vibration_control, set_flatness_control, reset_faults, reset_guard,
+acknowledge_alarms, ...): level OK = done, WARN = refused; message = the answer; keys in
+strip_ros_common.status_keys.Command.  Reliable; recorded, listed by strip-bag analyze."""
+
 LINE_SPEED = '/strip/line_speed'
 """std_msgs/Float64: line speed [m/s]."""
 

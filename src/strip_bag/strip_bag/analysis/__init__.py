@@ -17,9 +17,12 @@ Phases: change points of the recorded data: control on/off (force commands above
 in more than half a window, and K_PPF at least 5 % of K_crit), K_PPF changes (> 1 %),
 tension steps (> 2 %), the first contact fault.  Change points closer than 2 s form one
 transition (a ramp); the phase's statistics and spectra start after it plus 1 s (one
-window if longer, at most 30 % of the phase).  The recorded scenario (the strip-line
+window if longer, at most 30 % of the phase).  A phase of which no whole window was
+recorded (a gap in the recording: a restarted recorder) is named "not recorded" and has
+no statistics.  The recorded scenario (the strip-line
 format, read by strip_model.scenario, the parser strip-line runs) names the phases; with
 simulated-time stamps (lockstep) its events also start phases.  Vibration reduction of a
 controlled phase = 1 - RMS / RMS of the open-loop phase at the same tension (the latest
-earlier one, else a later one; none at another tension).
+earlier one, else a later one; none at another tension), also in dB: 20 log10(RMS / RMS
+of that phase).
 """

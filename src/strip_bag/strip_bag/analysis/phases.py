@@ -8,9 +8,16 @@ import numpy as np
 import yaml
 from strip_model.scenario import KGF_TO_N, ScenarioError, parse_scenario
 
+from strip_ros_common.status_keys import Command
+
 from .signals import KGF, N_CHANNELS, Analysis, _step_series
 
+COMMAND_SUFFIX = Command.NAME_SUFFIX
+
 CONTROL_ON_N = 1e-3
+REPORT_WINDOW_S = 2.5
+"""Controller statuses (1 Hz) within this span before a window judge it when no force
+command of the window was recorded."""
 TENSION_STEP = 0.02
 GAIN_STEP = 0.01
 RAMP_GAP_S = 2.0
@@ -33,8 +40,10 @@ class Phase:
     flatness_m: float = math.nan
     reference: str = ''
     reduction_pct: float = math.nan
+    reduction_db: float = math.nan  # 20 log10(RMS / reference RMS): negative = less
     settled_s: float = math.nan  # statistics start here (after the transition) [s]
     errors: int = 0  # ERROR status changes inside the phase
+    recorded: bool = True  # False: no whole window of it was recorded (a gap in the bag)
 
     @property
     def duration_s(self):
@@ -57,9 +66,15 @@ def scenario_events(text: str, source: str = 'scenario.yaml'):
         ramp = seg.end_s - seg.start_s
         actions.setdefault(seg.start_s, []).append(
             f'tension {seg.end_n / KGF_TO_N:g} kgf' + (f' over {ramp:g} s' if ramp > 0 else ''))
+    for seg in scenario.speed_segments:
+        ramp = seg.end_s - seg.start_s
+        actions.setdefault(seg.start_s, []).append(
+            f'line speed {seg.end_n:g} m/s' + (f' over {ramp:g} s' if ramp > 0 else ''))
     for act in scenario.actions:
         values = ', '.join(f'{k}: {v}' for k, v in act.parameters.items())
         actions.setdefault(act.at_s, []).append(f'set {act.target} {values}')
+    for cmd in scenario.commands:
+        actions.setdefault(cmd.at_s, []).append(f'command {cmd.target} {cmd.call}')
     return [(at, '; '.join(logs.get(at) or actions[at]))
             for at in sorted(set(logs) | set(actions))]
 
@@ -104,6 +119,9 @@ def detect_phases(a: Analysis, window_s):
     # a gain far below the limit is control switched off (the scheduler's way: margin 0.01)
     with np.errstate(invalid='ignore'):
         control &= ~(np.isfinite(gain) & np.isfinite(kcrit) & (gain < GAIN_OFF * kcrit))
+    # so is vibration control switched off by an operator command (the flatness loop may
+    # stay on: its force is not vibration control)
+    control &= ~vibration_off(a.events, tw)
     faults = sorted(t for t, level, _, msg in a.events if level >= 2 and 'contact' in msg.lower())
     points = set()
     # the control state is judged over the window ending at tw: it switched half a
@@ -148,7 +166,7 @@ def detect_phases(a: Analysis, window_s):
         if not sel.any():
             sel = (tw >= s) & (tw < e)
         on = bool(np.mean(control[sel]) > 0.5) if sel.any() else False
-        ph = Phase('', s, e, on)
+        ph = Phase('', s, e, on, recorded=bool(sel.any()))
         ph.settled_s = settled
         ph.tension_n = float(np.nanmedian(tension[sel])) if sel.any() and np.isfinite(
             tension[sel]).any() else math.nan
@@ -173,6 +191,24 @@ def detect_phases(a: Analysis, window_s):
     return phases
 
 
+def vibration_off(events, t):
+    """True at times t [s] while vibration (PPF) control is off by an operator command:
+    from a done ``set_vibration_control(false)`` of any controller node until that node's
+    done ``set_vibration_control(true)``.  ``events``: (t_s, level, name, message)."""
+    state, points = {}, []
+    for ts, level, name, message in sorted(events, key=lambda e: e[0]):
+        if not name.endswith(COMMAND_SUFFIX) or level != 0:
+            continue  # not a command, or a refused one (it changed nothing)
+        for call, off in (('set_vibration_control(false)', True),
+                          ('set_vibration_control(true)', False)):
+            if message.startswith(call):
+                state[name] = off
+                points.append((ts, float(any(state.values()))))
+    if not points:
+        return np.zeros(len(t), bool)
+    return _step_series([(-math.inf, 0.0)] + points, t) > 0.5
+
+
 def _settle_s(duration_s, window_s):
     """Start of a phase left out of its statistics (the transient after a switch) [s]:
     1 s or one window, whichever is longer, but at most 30 % of the phase."""
@@ -180,6 +216,8 @@ def _settle_s(duration_s, window_s):
 
 
 def _phase_name(ph):
+    if not ph.recorded:
+        return 'not recorded'
     parts = ['PPF' + (f' K={ph.k_ppf:.0f} N/m' if np.isfinite(ph.k_ppf) else '')
              if ph.control else 'open loop']
     if np.isfinite(ph.tension_n):
@@ -198,8 +236,33 @@ def _control_state(a, tw, window_s):
     c = np.concatenate([[0.0], np.cumsum(active)])
     hi = np.searchsorted(a.force_t, tw, side='right')
     lo = np.searchsorted(a.force_t, tw - window_s, side='right')
-    frac = np.where(hi > lo, (c[hi] - c[lo]) / np.maximum(hi - lo, 1), 0.0)
-    return frac > 0.5
+    on = (c[hi] - c[lo]) / np.maximum(hi - lo, 1) > 0.5
+    known = hi > lo
+    # Windows without any recorded command are a hole in the recording (a restarted
+    # recorder can hear a controller seconds after it hears the plant) or a dead
+    # controller.  The controllers' own statuses (1 Hz, reliable) decide where they were
+    # recorded; else control is on only in a hole between two stretches of control on
+    # with no fault (ERROR) inside.
+    faults = np.array(sorted(t for t, level, _, _ in a.events if level >= 2))
+    state = on & known
+    reports = a.control_reports
+    if reports:
+        rt = np.array([t for t, _ in reports])
+        ron = np.array([float(v) for _, v in reports])
+        rc = np.concatenate([[0.0], np.cumsum(ron)])
+        rhi = np.searchsorted(rt, tw, side='right')
+        rlo = np.searchsorted(rt, tw - REPORT_WINDOW_S, side='right')
+        reported = (~known) & (rhi > rlo)
+        state[reported] = ((rc[rhi] - rc[rlo]) / np.maximum(rhi - rlo, 1) > 0.5)[reported]
+        known = known | reported
+        on = np.where(reported, state, on)
+    idx = np.flatnonzero(known)
+    for i, j in zip(idx[:-1], idx[1:]):
+        if j > i + 1 and on[i] and on[j]:
+            t0, t1 = tw[i], tw[j]
+            if not np.any((faults > t0 - window_s) & (faults <= t1)):
+                state[i + 1:j] = True
+    return state
 
 
 def _same_tension(a, b):
@@ -209,7 +272,7 @@ def _same_tension(a, b):
 
 
 def _reductions(phases):
-    open_loop = [p for p in phases if not p.control and not p.fault]
+    open_loop = [p for p in phases if not p.control and not p.fault and p.recorded]
     for i, ph in enumerate(phases):
         if not ph.control:
             continue
@@ -224,3 +287,5 @@ def _reductions(phases):
         rms = float(np.sqrt(np.nanmean(ph.rms_m ** 2)))
         if ref_rms > 0:
             ph.reduction_pct = 100.0 * (1.0 - rms / ref_rms)
+            if rms > 0:
+                ph.reduction_db = 20.0 * math.log10(rms / ref_rms)

@@ -50,7 +50,7 @@ def write_plots(a, out):
     plots.append(_save(fig, out / 'vibration.png'))
 
     fig, axes = plt.subplots(1, N_CHANNELS, figsize=(14, 3.6), sharey=True)
-    open_p = [p for p in a.phases if not p.control]
+    open_p = [p for p in a.phases if not p.control and p.recorded]
     ctrl_p = [p for p in a.phases if p.control]
     sets = []
     if open_p:

@@ -14,8 +14,8 @@ def summary_table(a: Analysis) -> str:
              'reduction vs reference | errors |',
              '|---|---|---|---|---|---|---|---|---|---|---|']
     for i, p in enumerate(a.phases, 1):
-        red = (f'{p.reduction_pct:.1f} % (vs {p.reference})' if np.isfinite(p.reduction_pct)
-               else '-')
+        red = (f'{p.reduction_pct:.1f} % (vs {p.reference}) = {p.reduction_db:+.1f} dB'
+               if np.isfinite(p.reduction_pct) else '-')
         lines.append(
             f'| {i} | {p.name} | {p.start_s:.2f} | {p.duration_s:.2f} | '
             f'{_fmt(p.tension_n / KGF, 0)} | {_fmt(p.k_ppf, 0)} | '
@@ -62,12 +62,13 @@ def write_csv(a, out):
         writer.writerow(['phase', 'start_s', 'end_s', 'control', 'tension_n', 'k_ppf_n_per_m',
                          'contact_fault'] + [f'rms_{i}_m' for i in range(1, 6)]
                         + [f'peak_{i}_m' for i in range(1, 6)]
-                        + ['flatness_error_m', 'reference', 'reduction_pct'])
+                        + ['flatness_error_m', 'reference', 'reduction_pct', 'reduction_db'])
         for p in a.phases:
             writer.writerow([p.name, f'{p.start_s:.4f}', f'{p.end_s:.4f}', int(p.control),
                              f'{p.tension_n:.2f}', f'{p.k_ppf:.2f}', int(bool(p.fault))]
                             + [f'{v:.6e}' for v in p.rms_m] + [f'{v:.6e}' for v in p.peak_m]
-                            + [f'{p.flatness_m:.6e}', p.reference, f'{p.reduction_pct:.2f}'])
+                            + [f'{p.flatness_m:.6e}', p.reference, f'{p.reduction_pct:.2f}',
+                               f'{p.reduction_db:.2f}'])
     with open(out / 'events.csv', 'w', newline='') as f:
         writer = csv.writer(f)
         writer.writerow(['time_s', 'level', 'source', 'message'])
@@ -106,11 +107,12 @@ def write_report(a, bag, rec, out, plots, summary, window_s):
         lines += ['## Scenario events', '', '| time [s] | event |', '|---|---|']
         lines += [f'| {t:.3f} | {text} |' for t, text in a.scenario_events]
         lines.append('')
-    lines += ['## Faults and events (changes of status only)', '']
+    lines += ['## Faults, events (changes of status only) and operator commands', '']
     if a.events:
         lines += ['| time [s] | level | source | message |', '|---|---|---|---|']
-        lines += [f'| {ts:.3f} | {({1: "WARN", 2: "ERROR", 3: "STALE"}).get(lv, lv)} | {src} '
-                  f'| {msg} |' for ts, lv, src, msg in a.events[:200]]
+        names = {0: 'OK', 1: 'WARN', 2: 'ERROR', 3: 'STALE'}
+        lines += [f'| {ts:.3f} | {names.get(lv, lv)} | {src} | {msg} |'
+                  for ts, lv, src, msg in a.events[:200]]
         if len(a.events) > 200:
             lines.append(f'\n({len(a.events) - 200} more in events.csv)')
     else:

@@ -9,6 +9,8 @@ import yaml
 
 from strip_bag.bagreader import BagError, describe_damage
 from strip_bag.series import time_map
+from strip_ros_common import topics
+from strip_ros_common.status_keys import Controller, Plant, Scheduler
 
 N_CHANNELS = 5
 GAP_NAMES = [f'gap_{i + 1}' for i in range(N_CHANNELS)]
@@ -43,6 +45,7 @@ class Analysis:
     window_s: float = 0.5
     t0_ns: float = 0.0
     scenario_note: str = ''  # why the recorded scenario could not be used
+    control_reports: list = field(default_factory=list)  # [(t_s, on)]: controller statuses
 
 
 def sliding_stats(t, w, window_s):
@@ -124,15 +127,16 @@ def _step_series(points, t):
 def build_analysis(rec, window_s=0.5) -> Analysis:
     to_t, t0 = time_map(rec)
     params_text = rec.attachments.get('params.yaml', b'').decode(errors='replace')
-    if '/strip/displacement_true' in rec.joints and rec.joints['/strip/displacement_true'].stamps:
-        series = rec.joints['/strip/displacement_true']
+    truth, gaps = topics.DISPLACEMENT_TRUE, topics.GAPS
+    if truth in rec.joints and rec.joints[truth].stamps:
+        series = rec.joints[truth]
         w = series.matrix('position', GAP_NAMES)
-        source = '/strip/displacement_true (plant truth)'
-    elif '/strip/gaps' in rec.joints and rec.joints['/strip/gaps'].stamps:
-        series = rec.joints['/strip/gaps']
+        source = f'{truth} (plant truth)'
+    elif gaps in rec.joints and rec.joints[gaps].stamps:
+        series = rec.joints[gaps]
         nominal = _params_value(params_text, 'nominal_gap_m') or NOMINAL_GAP_M
         w = nominal - series.matrix('position', GAP_NAMES)
-        source = f'/strip/gaps (displacement = {nominal * 1e3:g} mm - gap)'
+        source = f'{gaps} (displacement = {nominal * 1e3:g} mm - gap)'
     else:
         raise BagError('the bag has neither /strip/displacement_true nor /strip/gaps: '
                        'nothing to analyse')
@@ -145,31 +149,37 @@ def build_analysis(rec, window_s=0.5) -> Analysis:
         raise BagError(f'only {len(t)} displacement samples: too short to analyse')
     tw, rms, peak, mean, dt = sliding_stats(t, w, window_s)
     force_t, force = np.zeros(0), np.zeros((0, N_CHANNELS))
-    fc = rec.joints.get('/strip/force_command')
+    fc = rec.joints.get(topics.FORCE_COMMAND)
     if fc is not None and fc.stamps:
         force_t = (np.asarray(fc.stamps, float) - t0) * 1e-9
         force = fc.matrix('effort', ACTUATOR_NAMES)
         o = np.argsort(force_t, kind='stable')
         force_t, force = force_t[o], force[o]
-    tension = [(float(to_t(log)), v) for log, v in rec.scalars.get('/strip/tension', [])]
-    events, k_crit, k_ppf = [], [], []
+    tension = [(float(to_t(log)), v) for log, v in rec.scalars.get(topics.TENSION, [])]
+    events, commands, k_crit, k_ppf, reports = [], [], [], [], []
     for log, topic, level, name, message, kv in rec.events:
         ts = float(to_t(log))
+        if topic == topics.OPERATOR_COMMANDS:  # every command, done or refused
+            commands.append((ts, level, name or topic, message))
+            continue
         if level >= 1:
             events.append((ts, level, name or topic, message))
-        for key, label in (('k_crit_true_n_per_m', 'K_crit true (plant)'),
-                           ('k_crit_ideal_n_per_m', 'K_crit ideal (plant)'),
-                           ('k_crit_true', 'K_crit true (schedule)'),
-                           ('k_crit', 'K_crit (schedule)')):
+        on = _vibration_control_reported(level, name, kv)
+        if on is not None:
+            reports.append((ts, on))
+        for key, label in ((Plant.K_CRIT_TRUE_N_PER_M, 'K_crit true (plant)'),
+                           (Plant.K_CRIT_IDEAL_N_PER_M, 'K_crit ideal (plant)'),
+                           (Scheduler.K_CRIT_TRUE, 'K_crit true (schedule)'),
+                           (Scheduler.K_CRIT, 'K_crit (schedule)')):
             v = _float(kv.get(key))
             if v is not None:
                 k_crit.append((ts, v, label))
-        v = _float(kv.get('k_applied'))
+        v = _float(kv.get(Scheduler.K_APPLIED))
         if v is not None and 'sched' in (name + topic).lower():
             k_ppf.append((ts, v))
     if not tension:
-        tension = [(float(to_t(log)), _float(kv.get('tension_n')))
-                   for log, _, _, _, _, kv in rec.events if _float(kv.get('tension_n'))]
+        tension = [(float(to_t(log)), _float(kv.get(Plant.TENSION_N)))
+                   for log, _, _, _, _, kv in rec.events if _float(kv.get(Plant.TENSION_N))]
     initial = _params_value(params_text, 'k_ppf')
     param_gains = [(float(to_t(log)), float(v)) for log, node, pname, v in rec.parameters
                    if pname == 'k_ppf' and isinstance(v, (int, float))]
@@ -177,11 +187,24 @@ def build_analysis(rec, window_s=0.5) -> Analysis:
         k_ppf = ([(float(t[0]), initial)] if initial is not None else []) + param_gains
     a = Analysis(t, w, source, dt, tw, rms, peak, mean, flatness_error(mean), force_t, force,
                  sorted(tension), sorted(k_ppf), sorted(k_crit, key=lambda x: x[0]),
-                 _transitions(events), [])
+                 sorted(_transitions(events) + commands, key=lambda e: e[0]), [])
+    a.control_reports = sorted(reports)
     a.damage = describe_damage(rec.reports)
     a.window_s = window_s
     a.t0_ns = t0
     return a
+
+
+def _vibration_control_reported(level, name: str, kv: dict):
+    """From a controller channel's status (1 Hz and on change, on /diagnostics): True when
+    the channel applies vibration control (not faulted, vibration on, K_PPF > 0), False
+    when not; None for any other status."""
+    if ': channel ' not in name or Controller.K_PPF not in kv:
+        return None
+    k_ppf = _float(kv.get(Controller.K_PPF))
+    return bool(level < 2 and k_ppf is not None and k_ppf > 0.0
+                and kv.get(Controller.VIBRATION_CONTROL, 'true').lower() != 'false'
+                and kv.get(Controller.FAULT_LATCHED, 'false').lower() != 'true')
 
 
 def _float(v):

@@ -4,8 +4,9 @@
 # .scenario() (tests/core/test_identification.py checks that they agree).
 #
 # Control off: the controllers' PPF and flatness loop at 0, the gain scheduler at its
-# lowest margin (0.01: 1 % of the model's limit, its guard watching); the gain is never
-# raised above that.  At 600, 900 and 1300 kgf: 2 s to settle, a quiet stretch of
+# lowest margin (0.01: 1 % of the model's limit, its guard watching) on the paper's
+# gain-only schedule (tuning: paper: nothing but that gain sent to the controllers); the
+# gain is never raised above that.  At 600, 900 and 1300 kgf: 2 s to settle, a quiet stretch of
 # 20 s (natural frequencies, with the air knife as ambient excitation), then each
 # actuator in turn a test force of +1, -1, +2, -2, 0 N held 2 s each, with
 # raised-cosine edges of 0.3 s.
@@ -18,7 +19,7 @@ initial_tension_n: 5883.99
 parameters:
   strip_sim: {test_force.ramp_s: 0.3, air_knife.enabled: true}
   strip_ppf_controller: {k_ppf: 0.0, k_int: 0.0}
-  gain_scheduler: {margin: 0.01}
+  gain_scheduler: {margin: 0.01, tuning: paper, tension_check.enabled: false}
 events:
 - {at_s: 0.0, log: 'commissioning: control off (scheduler margin 0.01, k_int 0), test force edges
     0.3 s'}

@@ -8,48 +8,15 @@ bench's (docs/tuning.md).
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
 from ..carriages import CarriageSettings
-from ..control import ChannelController, ChannelSettings, ToneSettings
+from ..control import ToneSettings
 from ..fem import build_fe_model
 from ..params import StripParameters, kgf_to_n
 from ..stability import dc_gain, k_crit_equal
-from ..tuning import BandSettings, BroadbandTuner, tone_path_settings
-
-
-def _tone_run(sim, tension_n, tuning, tones, seconds, k_int):
-    """Sensor displacements (n, 5) of the core plant with five controllers (None: off)."""
-    sim.reset()
-    sim.set_tension(tension_n)
-    sim.step_index = 0
-    sim._eccentricity_phase_rad = 0.0
-    sim.command_time_s[:] = -math.inf
-    f = sim.set_line_speed(2.0)
-    chans = None
-    if tuning is not None:
-        settings = ChannelSettings(k_ppf=tuning.k_ppf, filter_damping=tuning.filter_damping,
-                                   filter_frequency_hz=tuning.filter_frequency_hz,
-                                   k_int=k_int)
-        chans = [ChannelController(settings, None if tones is None else tones[i])
-                 for i in range(sim.n_act)]
-        for c in chans:
-            if c.tone is not None:
-                c.set_tone_frequency(f)
-    steps = int(round(seconds / sim.config.sample_period_s))
-    out = np.empty((steps, sim.n_act))
-    sample = sim.current_sample()
-    chan_ids = list(range(1, sim.n_act + 1))
-    for k in range(steps):
-        w = sim.config.nominal_gap_m - sample.gaps_m
-        if chans is not None:
-            sim.set_command(chan_ids, [c.step(float(w[i]), sim.config.sample_period_s)
-                                       for i, c in enumerate(chans)])
-        sample = sim.step()
-        out[k] = sample.displacement_m
-    return out
+from ..tuning import BandSettings, BroadbandTuner, closed_loop_run, tone_path_settings
 
 
 def run(params: StripParameters = StripParameters(), tensions_kgf=(600.0, 800.0, 1300.0),
@@ -110,11 +77,11 @@ def run(params: StripParameters = StripParameters(), tensions_kgf=(600.0, 800.0,
 
         def rms(y):
             return np.sqrt(np.mean((y[window] - y[window].mean(axis=0)) ** 2, axis=0))
-        off = rms(_tone_run(sim, t, None, None, tone_seconds, k_int))
+        off = rms(closed_loop_run(sim, t, None, None, tone_seconds, k_int))
         row = {'tension_kgf': kgf, 'tone_hz': 5.0, 'off_rms_m': off.tolist()}
         for name, tuning, tone in (('paper', paper, None), ('broadband', best, None),
                                    ('broadband_tone', best, tones)):
-            on = rms(_tone_run(sim, t, tuning, tone, tone_seconds, k_int))
+            on = rms(closed_loop_run(sim, t, tuning, tone, tone_seconds, k_int))
             row[f'{name}_db'] = (20 * np.log10(on / off)).tolist()
         tone_rows.append(row)
     carriages = CarriageSettings()

@@ -37,6 +37,8 @@
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.SetFlatnessControl</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.AcknowledgeAlarms</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.ResetFaults</Reference>
+      <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.StartRecording</Reference>
+      <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.StopRecording</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.SetStripData</Reference>
       <Reference ReferenceType="GeneratesEvent">i=2915</Reference>
     </References>
@@ -559,6 +561,7 @@
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel1.VibrationPeak</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel1.ForceUse</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel1.State</Reference>
+      <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel1.ControlMode</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel1.Health</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel1.HealthName</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel1.Message</Reference>
@@ -698,6 +701,14 @@
   <UAVariable NodeId="ns=1;s=StripStabilizer.Channels.Channel1.State" BrowseName="1:State" ParentNodeId="ns=1;s=StripStabilizer.Channels.Channel1" DataType="String">
     <DisplayName>State</DisplayName>
     <Description>controlling | saturated | waiting | off | faulted | no data</Description>
+    <References>
+      <Reference ReferenceType="HasComponent" IsForward="false">ns=1;s=StripStabilizer.Channels.Channel1</Reference>
+      <Reference ReferenceType="HasTypeDefinition">i=63</Reference>
+    </References>
+  </UAVariable>
+  <UAVariable NodeId="ns=1;s=StripStabilizer.Channels.Channel1.ControlMode" BrowseName="1:ControlMode" ParentNodeId="ns=1;s=StripStabilizer.Channels.Channel1" DataType="String">
+    <DisplayName>ControlMode</DisplayName>
+    <Description>vibration+flatness | vibration | flatness | off | unknown: the operator's mode of this channel (SetVibrationControl, SetFlatnessControl)</Description>
     <References>
       <Reference ReferenceType="HasComponent" IsForward="false">ns=1;s=StripStabilizer.Channels.Channel1</Reference>
       <Reference ReferenceType="HasTypeDefinition">i=63</Reference>
@@ -855,6 +866,7 @@
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel2.VibrationPeak</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel2.ForceUse</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel2.State</Reference>
+      <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel2.ControlMode</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel2.Health</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel2.HealthName</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel2.Message</Reference>
@@ -994,6 +1006,14 @@
   <UAVariable NodeId="ns=1;s=StripStabilizer.Channels.Channel2.State" BrowseName="1:State" ParentNodeId="ns=1;s=StripStabilizer.Channels.Channel2" DataType="String">
     <DisplayName>State</DisplayName>
     <Description>controlling | saturated | waiting | off | faulted | no data</Description>
+    <References>
+      <Reference ReferenceType="HasComponent" IsForward="false">ns=1;s=StripStabilizer.Channels.Channel2</Reference>
+      <Reference ReferenceType="HasTypeDefinition">i=63</Reference>
+    </References>
+  </UAVariable>
+  <UAVariable NodeId="ns=1;s=StripStabilizer.Channels.Channel2.ControlMode" BrowseName="1:ControlMode" ParentNodeId="ns=1;s=StripStabilizer.Channels.Channel2" DataType="String">
+    <DisplayName>ControlMode</DisplayName>
+    <Description>vibration+flatness | vibration | flatness | off | unknown: the operator's mode of this channel (SetVibrationControl, SetFlatnessControl)</Description>
     <References>
       <Reference ReferenceType="HasComponent" IsForward="false">ns=1;s=StripStabilizer.Channels.Channel2</Reference>
       <Reference ReferenceType="HasTypeDefinition">i=63</Reference>
@@ -1151,6 +1171,7 @@
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel3.VibrationPeak</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel3.ForceUse</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel3.State</Reference>
+      <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel3.ControlMode</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel3.Health</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel3.HealthName</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel3.Message</Reference>
@@ -1290,6 +1311,14 @@
   <UAVariable NodeId="ns=1;s=StripStabilizer.Channels.Channel3.State" BrowseName="1:State" ParentNodeId="ns=1;s=StripStabilizer.Channels.Channel3" DataType="String">
     <DisplayName>State</DisplayName>
     <Description>controlling | saturated | waiting | off | faulted | no data</Description>
+    <References>
+      <Reference ReferenceType="HasComponent" IsForward="false">ns=1;s=StripStabilizer.Channels.Channel3</Reference>
+      <Reference ReferenceType="HasTypeDefinition">i=63</Reference>
+    </References>
+  </UAVariable>
+  <UAVariable NodeId="ns=1;s=StripStabilizer.Channels.Channel3.ControlMode" BrowseName="1:ControlMode" ParentNodeId="ns=1;s=StripStabilizer.Channels.Channel3" DataType="String">
+    <DisplayName>ControlMode</DisplayName>
+    <Description>vibration+flatness | vibration | flatness | off | unknown: the operator's mode of this channel (SetVibrationControl, SetFlatnessControl)</Description>
     <References>
       <Reference ReferenceType="HasComponent" IsForward="false">ns=1;s=StripStabilizer.Channels.Channel3</Reference>
       <Reference ReferenceType="HasTypeDefinition">i=63</Reference>
@@ -1447,6 +1476,7 @@
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel4.VibrationPeak</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel4.ForceUse</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel4.State</Reference>
+      <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel4.ControlMode</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel4.Health</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel4.HealthName</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel4.Message</Reference>
@@ -1586,6 +1616,14 @@
   <UAVariable NodeId="ns=1;s=StripStabilizer.Channels.Channel4.State" BrowseName="1:State" ParentNodeId="ns=1;s=StripStabilizer.Channels.Channel4" DataType="String">
     <DisplayName>State</DisplayName>
     <Description>controlling | saturated | waiting | off | faulted | no data</Description>
+    <References>
+      <Reference ReferenceType="HasComponent" IsForward="false">ns=1;s=StripStabilizer.Channels.Channel4</Reference>
+      <Reference ReferenceType="HasTypeDefinition">i=63</Reference>
+    </References>
+  </UAVariable>
+  <UAVariable NodeId="ns=1;s=StripStabilizer.Channels.Channel4.ControlMode" BrowseName="1:ControlMode" ParentNodeId="ns=1;s=StripStabilizer.Channels.Channel4" DataType="String">
+    <DisplayName>ControlMode</DisplayName>
+    <Description>vibration+flatness | vibration | flatness | off | unknown: the operator's mode of this channel (SetVibrationControl, SetFlatnessControl)</Description>
     <References>
       <Reference ReferenceType="HasComponent" IsForward="false">ns=1;s=StripStabilizer.Channels.Channel4</Reference>
       <Reference ReferenceType="HasTypeDefinition">i=63</Reference>
@@ -1743,6 +1781,7 @@
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel5.VibrationPeak</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel5.ForceUse</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel5.State</Reference>
+      <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel5.ControlMode</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel5.Health</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel5.HealthName</Reference>
       <Reference ReferenceType="HasComponent">ns=1;s=StripStabilizer.Channels.Channel5.Message</Reference>
@@ -1882,6 +1921,14 @@
   <UAVariable NodeId="ns=1;s=StripStabilizer.Channels.Channel5.State" BrowseName="1:State" ParentNodeId="ns=1;s=StripStabilizer.Channels.Channel5" DataType="String">
     <DisplayName>State</DisplayName>
     <Description>controlling | saturated | waiting | off | faulted | no data</Description>
+    <References>
+      <Reference ReferenceType="HasComponent" IsForward="false">ns=1;s=StripStabilizer.Channels.Channel5</Reference>
+      <Reference ReferenceType="HasTypeDefinition">i=63</Reference>
+    </References>
+  </UAVariable>
+  <UAVariable NodeId="ns=1;s=StripStabilizer.Channels.Channel5.ControlMode" BrowseName="1:ControlMode" ParentNodeId="ns=1;s=StripStabilizer.Channels.Channel5" DataType="String">
+    <DisplayName>ControlMode</DisplayName>
+    <Description>vibration+flatness | vibration | flatness | off | unknown: the operator's mode of this channel (SetVibrationControl, SetFlatnessControl)</Description>
     <References>
       <Reference ReferenceType="HasComponent" IsForward="false">ns=1;s=StripStabilizer.Channels.Channel5</Reference>
       <Reference ReferenceType="HasTypeDefinition">i=63</Reference>
@@ -2886,16 +2933,60 @@
       <Reference ReferenceType="HasModellingRule">i=78</Reference>
     </References>
   </UAVariable>
-  <UAMethod NodeId="ns=1;s=StripStabilizer.SetStripData" BrowseName="1:SetStripData" ParentNodeId="ns=1;s=StripStabilizer">
-    <DisplayName>SetStripData</DisplayName>
-    <Description>coil set-up data from the line PLC or Level 2 [m, m, N, m/s]</Description>
+  <UAMethod NodeId="ns=1;s=StripStabilizer.StartRecording" BrowseName="1:StartRecording" ParentNodeId="ns=1;s=StripStabilizer">
+    <DisplayName>StartRecording</DisplayName>
+    <Description>start a named recording of the whole line (a plain folder name; empty: named_&lt;date_time&gt;)</Description>
     <References>
       <Reference ReferenceType="HasComponent" IsForward="false">ns=1;s=StripStabilizer</Reference>
       <Reference ReferenceType="HasProperty">ns=1;i=7</Reference>
       <Reference ReferenceType="HasProperty">ns=1;i=8</Reference>
     </References>
   </UAMethod>
-  <UAVariable NodeId="ns=1;i=7" BrowseName="0:InputArguments" ParentNodeId="ns=1;s=StripStabilizer.SetStripData" ValueRank="0" DataType="Argument">
+  <UAVariable NodeId="ns=1;i=7" BrowseName="0:InputArguments" ParentNodeId="ns=1;s=StripStabilizer.StartRecording" ValueRank="0" DataType="Argument">
+    <DisplayName>InputArguments</DisplayName>
+    <Description>InputArguments</Description>
+    <References>
+      <Reference ReferenceType="HasProperty" IsForward="false">ns=1;s=StripStabilizer.StartRecording</Reference>
+      <Reference ReferenceType="HasTypeDefinition">i=68</Reference>
+      <Reference ReferenceType="HasModellingRule">i=78</Reference>
+    </References>
+  </UAVariable>
+  <UAVariable NodeId="ns=1;i=8" BrowseName="0:OutputArguments" ParentNodeId="ns=1;s=StripStabilizer.StartRecording" ValueRank="0" DataType="Argument">
+    <DisplayName>OutputArguments</DisplayName>
+    <Description>OutputArguments</Description>
+    <References>
+      <Reference ReferenceType="HasProperty" IsForward="false">ns=1;s=StripStabilizer.StartRecording</Reference>
+      <Reference ReferenceType="HasTypeDefinition">i=68</Reference>
+      <Reference ReferenceType="HasModellingRule">i=78</Reference>
+    </References>
+  </UAVariable>
+  <UAMethod NodeId="ns=1;s=StripStabilizer.StopRecording" BrowseName="1:StopRecording" ParentNodeId="ns=1;s=StripStabilizer">
+    <DisplayName>StopRecording</DisplayName>
+    <Description>stop the open named recording</Description>
+    <References>
+      <Reference ReferenceType="HasComponent" IsForward="false">ns=1;s=StripStabilizer</Reference>
+      <Reference ReferenceType="HasProperty">ns=1;i=9</Reference>
+    </References>
+  </UAMethod>
+  <UAVariable NodeId="ns=1;i=9" BrowseName="0:OutputArguments" ParentNodeId="ns=1;s=StripStabilizer.StopRecording" ValueRank="0" DataType="Argument">
+    <DisplayName>OutputArguments</DisplayName>
+    <Description>OutputArguments</Description>
+    <References>
+      <Reference ReferenceType="HasProperty" IsForward="false">ns=1;s=StripStabilizer.StopRecording</Reference>
+      <Reference ReferenceType="HasTypeDefinition">i=68</Reference>
+      <Reference ReferenceType="HasModellingRule">i=78</Reference>
+    </References>
+  </UAVariable>
+  <UAMethod NodeId="ns=1;s=StripStabilizer.SetStripData" BrowseName="1:SetStripData" ParentNodeId="ns=1;s=StripStabilizer">
+    <DisplayName>SetStripData</DisplayName>
+    <Description>coil set-up data from the line PLC or Level 2 [m, m, N, m/s]</Description>
+    <References>
+      <Reference ReferenceType="HasComponent" IsForward="false">ns=1;s=StripStabilizer</Reference>
+      <Reference ReferenceType="HasProperty">ns=1;i=10</Reference>
+      <Reference ReferenceType="HasProperty">ns=1;i=11</Reference>
+    </References>
+  </UAMethod>
+  <UAVariable NodeId="ns=1;i=10" BrowseName="0:InputArguments" ParentNodeId="ns=1;s=StripStabilizer.SetStripData" ValueRank="0" DataType="Argument">
     <DisplayName>InputArguments</DisplayName>
     <Description>InputArguments</Description>
     <References>
@@ -2904,7 +2995,7 @@
       <Reference ReferenceType="HasModellingRule">i=78</Reference>
     </References>
   </UAVariable>
-  <UAVariable NodeId="ns=1;i=8" BrowseName="0:OutputArguments" ParentNodeId="ns=1;s=StripStabilizer.SetStripData" ValueRank="0" DataType="Argument">
+  <UAVariable NodeId="ns=1;i=11" BrowseName="0:OutputArguments" ParentNodeId="ns=1;s=StripStabilizer.SetStripData" ValueRank="0" DataType="Argument">
     <DisplayName>OutputArguments</DisplayName>
     <Description>OutputArguments</Description>
     <References>
