@@ -57,15 +57,18 @@ def sample_analysis():
 
 
 def mode_shapes():
-    """Fig. 5's modes at 600 kgf, each shape's sign fixed (largest value positive), so the
-    picture and the data do not flip with the eigensolver's start vector."""
+    """Fig. 5's modes at 600 kgf, each shape's sign fixed, so the picture and the data do
+    not flip with the eigensolver's start vector or the machine's BLAS: the shape's
+    projection on fixed pseudo-random weights is made positive.  ("Largest value
+    positive" was not enough: an antisymmetric mode has its largest magnitude twice, +
+    and -, and rounding chose between them differently on another CPU.)"""
     from strip_model.paper import modes
     res = modes.run(tensions_kgf=(600.0,), n_modes=6, n_shapes=6)
     shapes = res['shapes']
     w = np.array(shapes['w'])
+    weights = np.random.default_rng(0).standard_normal(w[0].size)
     for i in range(len(w)):
-        flat = w[i].ravel()
-        if flat[np.argmax(np.abs(flat))] < 0:
+        if w[i].ravel() @ weights < 0:
             w[i] = -w[i]
     shapes['w'] = w.tolist()
     return res
