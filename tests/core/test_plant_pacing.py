@@ -238,3 +238,33 @@ def test_recording_gate_missing_needs_gaps_commands_and_every_truth_subscriber()
     # no controller seen yet: the recorder must still hear one
     assert recording_gate_missing(dict(heard, **{topics.FORCE_COMMAND: (0, False)}), 0,
                                   writers) == [topics.FORCE_COMMAND]
+
+
+def test_lockstep_max_speed_caps_simulated_time_to_a_multiple_of_wall_time():
+    # the fake executor's wait costs 2 ms of wall time a sample: unpaced, 0.5 x wall speed
+    line = FakeLine(lockstep(), delay_s=0.00005)
+    line.run(lambda ln: ln.k >= 500)
+    assert line.step_times[-1] - line.step_times[0] == pytest.approx(499 * 0.002, rel=0.01)
+    for speed in (0.25, 0.1):
+        line = FakeLine(lockstep(max_speed=speed), delay_s=0.00005)
+        line.run(lambda ln: ln.k >= 500)
+        wall = line.step_times[-1] - line.step_times[0]
+        assert wall == pytest.approx(499 * DT / speed, rel=0.01)
+    # a short stall is made up within the cap's 20-sample slack; a loop that fell further
+    # behind takes no credit: it never runs faster than the cap to catch up
+    line = FakeLine(lockstep(max_speed=0.25), delay_s=0.00005)
+    line.slow_steps = {100: 0.2}
+    line.run(lambda ln: ln.k >= 300)
+    gaps = [b - a for a, b in zip(line.step_times[101:], line.step_times[102:])]
+    assert min(gaps) >= 0.004 * 0.99
+
+
+def test_lockstep_max_speed_changed_while_running():
+    line = FakeLine(lockstep(), delay_s=0.00005)
+    line.run(lambda ln: ln.k >= 100)
+    line.pacer.set_max_speed(0.1)  # 10 ms a sample from the next step
+    line.run(lambda ln: ln.k >= 200)
+    assert line.step_times[199] - line.step_times[101] == pytest.approx(98 * 0.01, rel=0.01)
+    line.pacer.set_max_speed(0.0)  # no cap: back to the executor's 2 ms
+    line.run(lambda ln: ln.k >= 300)
+    assert line.step_times[299] - line.step_times[201] == pytest.approx(98 * 0.002, rel=0.01)

@@ -45,6 +45,7 @@ def test_every_key_with_the_decisions_values(schedule):
     assert level == 0 and message.startswith(f'K_PPF {d.k_applied:.1f} N/m')
     assert values[Keys.K_APPLIED] == d.k_applied and values[Keys.K_CRIT] == d.k_crit
     assert values[Keys.CAP] == 'none' and values[Keys.GUARD_TRIPPED] is False
+    assert values[Keys.GUARD_TRIP_TIME_S] == 'none'
     assert values[Keys.GUARD_REASON] == '' and values[Keys.REJECTED_TENSIONS] == 3
     assert values[Keys.GUARD_SAMPLES] == 120 and values[Keys.MODEL_CALIBRATION] == 'none'
     assert json.loads(values[Keys.CONTROLLERS_ACKED]) == {'/a': d.k_applied, '/b': None}
@@ -69,5 +70,6 @@ def test_problems_warn_and_a_trip_is_an_error(schedule):
     level, message, values = schedule_status(schedule, guarded.guard, links, [], COUNTERS, {})
     assert level == 2 and message == f'GUARD TRIPPED: {trip.reason}'
     assert values[Keys.GUARD_TRIPPED] is True and values[Keys.GUARD_REASON] == trip.reason
+    assert values[Keys.GUARD_TRIP_TIME_S] == pytest.approx(trip.time_s, abs=1e-4)
     assert values[Keys.CAP] == cap == pytest.approx(
         guarded.guard.settings.trip_gain_fraction * k)

@@ -28,6 +28,11 @@ contact when the gain falls, and from 0.4 s on the strip drifts on under 2000 N/
 (0.9 mm 2.6 s later: the magnets' negative stiffness grows with the displacement).  A
 CI run on a loaded machine put channel 5 on the magnet 0.6 s after such a fall.
 
+The guard test runs at the pace of a real line (``lockstep.max_speed`` 1): the guard's
+cut goes over the scheduler's wall-clock path (gap callback, parameter service), and a
+lockstep plant free to run 2-3 times faster than real time turned its 20-100 ms into
+0.1-0.3 s of simulated time, the whole of the margin the magnets leave (see the test).
+
 The tension cross-check is off here: these tests are about the transport of the gain
 and the guard, on a line without broadband excitation, where the check would hold the
 rises or judge noise (its graph test is test_tension_graph.py).
@@ -277,8 +282,19 @@ def test_broadband_tuning_applied_and_paper_one_switch_away(line):
 
 
 def test_guard_quiet_on_normal_steps_and_trips_before_contact(line):
-    res = line.probe.set_params('/strip_sim', **{'air_knife.enabled': True})
-    assert res[0].successful
+    """At the pace of a real line (``lockstep.max_speed`` 1, module doc): the guard's cut
+    travels on the wall clock, and with the magnets it must land within about 0.1-0.3 s
+    of the trip (docs/scheduler.md, Instability guard)."""
+    res = line.probe.set_params('/strip_sim', **{'lockstep.max_speed': 1.0,
+                                                'air_knife.enabled': True})
+    assert all(r.successful for r in res), [r.reason for r in res]
+    try:
+        _guard_quiet_then_trips(line)
+    finally:
+        line.probe.set_params('/strip_sim', **{'lockstep.max_speed': 0.0})
+
+
+def _guard_quiet_then_trips(line):
     _tension(line, 800)
     line.probe.run_for(3.0)
     _tension_down(line, 600, 0.81 * _k_crit_600())
@@ -291,14 +307,26 @@ def test_guard_quiet_on_normal_steps_and_trips_before_contact(line):
     from strip_model.actuator import electromagnet_negative_stiffness
     k_neg = electromagnet_negative_stiffness(bias_current_a=BIAS_A)
     assert k_true == pytest.approx(_k_crit_600() - k_neg, rel=1e-4)
+    t_margin = _sim_now(line)
     res = line.probe.set_params('/gain_scheduler', margin=0.95)
     assert res[0].successful, res[0].reason
     line.probe.spin_until(lambda: line.schedule.get('guard_tripped') == 'True'
                           or line.probe.status['contact'] != 'none', 120.0, 'the guard')
     assert line.probe.status['contact'] == 'none', line.probe.status['contact']
     t, z = line.probe.run_for(4.0)
-    assert line.probe.status['contact'] == 'none'
+    cap = float(line.schedule['k_applied'])
+    t_trip = float(line.schedule['guard_trip_time_s'])
+    t_cut = next((te for te, v in line.events if te >= t_margin and v <= 1.01 * cap), None)
+    tt = np.array(line.probe.truth_t)
+    zz = np.abs(np.array(line.probe.truth_z)).max(axis=1)
+    at_trip = zz[tt >= t_trip][0]
+    cut = 'not seen' if t_cut is None else f'{t_cut - t_trip:.3f} s later (simulated)'
+    print(f"guard: margin 0.95 at {t_margin:.3f} s, trip at {t_trip:.3f} s "
+          f"({line.schedule.get('guard_reason')}), |w| {at_trip * 1e3:.2f} mm; cut to "
+          f"{cap:.0f} N/m on the controller {cut}; "
+          f"largest |w| after the trip {zz[tt >= t_trip].max() * 1e3:.2f} mm")
+    assert line.probe.status['contact'] == 'none', line.probe.status['contact']
     peak = np.abs(z).max(axis=1)
     assert peak[t - t[0] > 3.0].max() < peak[t - t[0] < 1.0].max() + 1e-4  # decaying
-    assert float(line.schedule['k_applied']) < k_true
+    assert cap < k_true
     line.assert_alive()

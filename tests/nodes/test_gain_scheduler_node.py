@@ -198,7 +198,7 @@ def test_invalid_tension_rejected_and_gain_kept(line):
     ln = line(FAST)
     ln.send_tension(T800)
     high = expected_gain(T800)
-    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(high, rel=1e-9))
+    assert ln.spin_until(lambda: ln.k_ppf() == pytest.approx(high, rel=1e-9)), ln.state()
     for bad in (math.nan, -5.0, 1e7):
         ln.send_tension(bad)
     assert ln.spin_until(lambda: ln.scheduler.core.rejected_tensions >= 3)

@@ -192,6 +192,8 @@ class BagSink:
                   SchedKeys.THICKNESS_M: d.thickness_m,
                   SchedKeys.GUARD_TRIPPED: guard.tripped,
                   SchedKeys.GUARD_REASON: guard.trip.reason if guard.tripped else '',
+                  SchedKeys.GUARD_TRIP_TIME_S: (round(guard.trip.time_s, 4) if guard.tripped
+                                                else 'none'),
                   SchedKeys.EVENT: d.event,
                   SchedKeys.G_M_PER_N: json.dumps(np.asarray(d.g).round(12).tolist())}
         self._publish_status('schedule', t_s, self._status(

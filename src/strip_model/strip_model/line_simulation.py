@@ -44,7 +44,7 @@ from .channel_supervision import InputSupervisor, SupervisedChannel, Supervision
 from .control import ChannelController, ChannelSettings
 from .controller_schema import CONTROLLER_SCHEMA
 from .health import ERROR, OK, WARN
-from .plant_schema import PLANT_SCHEMA
+from .plant_schema import PACING_PARAMETERS, PLANT_SCHEMA
 from .plant_supervision import PlantLineSpeed, TensionMeter, plant_config, plant_health
 from .scenario import Scenario
 from .scheduler_schema import SCHEDULER_SCHEMA
@@ -270,7 +270,8 @@ class LineSimulation:
         if param.read_only:
             raise ValueError(f'{name} is read-only')
         value = param.validate(value, name)
-        self.sim.update_settings(**{param.field: value})
+        if name not in PACING_PARAMETERS:  # the loop's speed: simulated time here anyway
+            self.sim.update_settings(**{param.field: value})
         self.plant_values[name] = value
 
     def _set_controllers(self, changes: dict) -> None:

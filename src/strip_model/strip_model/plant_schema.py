@@ -63,6 +63,9 @@ def _initial_in_range(values) -> str:
         f'[{lo:g}, {hi:g}] N'
 
 
+PACING_PARAMETERS = ('lockstep.max_speed',)
+"""Dynamic parameters of the node's loop (strip_sim.pacing), not plant settings."""
+
 PLANT_SCHEMA = Schema('strip_sim', (
     Param('mode', 'realtime', "clock: 'realtime' (wall-clock pace) or 'lockstep' (step when "
           'every live controller has answered; publishes /clock)', choices=MODES,
@@ -131,6 +134,10 @@ PLANT_SCHEMA = Schema('strip_sim', (
           'publisher of the loop before stepping, so the recording starts complete; 0: '
           'do not wait (strip-line run sets it when it records)', unit='s', low=0.0,
           high=600.0, read_only=True),
+    Param('lockstep.max_speed', 0.0, 'lockstep: simulated time runs at most this many '
+          'times faster than wall time (1: never ahead of a real line, so wall-clock '
+          'nodes such as the gain scheduler and an HMI see real-time latencies); 0: as '
+          'fast as the controllers answer', low=0.0, high=1000.0),
     Param('lockstep.resend_period_s', 0.02, 'a sample not yet answered is re-sent after this',
           unit='s', low=0.001, high=10.0, read_only=True),
     Param('publish.truth_every', 1, 'publish displacement_true and force_applied every n '

@@ -268,7 +268,7 @@ def plant_config(values: dict):
     """(PlantConfig, RuntimeSettings) from the plant node's parameter values
     (plant_schema); the default eccentricity entry points span the strip's width."""
     from .params import StripParameters
-    from .plant_schema import DEFAULT_ENTRY_X, PLANT_SCHEMA
+    from .plant_schema import DEFAULT_ENTRY_X, PACING_PARAMETERS, PLANT_SCHEMA
     from .simulation import PlantConfig, RuntimeSettings
 
     p = values
@@ -291,7 +291,8 @@ def plant_config(values: dict):
         computation_delay_samples=p['computation_delay_samples'],
         roll_diameter_m=p['roll_diameter_m'])
     settings = RuntimeSettings().validated(**{prm.field: p[prm.name] for prm in PLANT_SCHEMA
-                                              if not prm.read_only})
+                                              if not prm.read_only
+                                              and prm.name not in PACING_PARAMETERS})
     return config, settings
 
 

@@ -173,6 +173,7 @@ class Scheduler:
     THICKNESS_M = 'thickness_m'
     GUARD_TRIPPED = 'guard_tripped'
     GUARD_REASON = 'guard_reason'
+    GUARD_TRIP_TIME_S = 'guard_trip_time_s'  # stamp of the sample that tripped, or 'none'
     EVENT = 'event'
     REJECTED_TENSIONS = 'rejected_tensions'
     MODEL_CALIBRATION = 'model_calibration'  # calibration file in use, or 'none'

@@ -163,6 +163,9 @@ class StripSimNode(Node):
                       else 'strip at rest (no contact fault was latched)'), True
 
     def _apply_parameters(self, changed: dict) -> None:
+        changed = dict(changed)
+        if 'lockstep.max_speed' in changed:  # PACING_PARAMETERS: the loop's, not the plant's
+            self.pacer.set_max_speed(changed.pop('lockstep.max_speed'))
         changes = {PLANT_SCHEMA[name].field: value for name, value in changed.items()}
         if changes:
             self.sim.update_settings(**changes)

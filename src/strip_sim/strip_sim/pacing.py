@@ -11,7 +11,9 @@
   the timeout (``startup_timeout_s`` for the first sample, ``channel_timeout_s`` after)
   and steps.  With ``wait_for_recording_s`` > 0 the first step also waits, re-sending
   the first sample, until the recorder receives every stream of the loop or that time
-  has passed.
+  has passed.  With ``max_speed`` > 0 a step also waits until simulated time is no
+  more than ``max_speed`` times the wall time since the loop started (a loop slower
+  than that takes no credit: it is never let run faster to catch up).
 
 The node supplies the plant side (:class:`PacedPlant`), the executor's ``spin`` and a
 logger; times are seconds of the injected monotonic clock (wall time).  The status goes
@@ -21,7 +23,7 @@ out every ``status_period_s`` (the first after at most 0.2 s).
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable, Protocol
 
 from strip_model.plant_supervision import recording_missing
@@ -47,13 +49,15 @@ class PacingSettings:
     channel_timeout_s: float = 1.0
     resend_period_s: float = 0.02
     wait_for_recording_s: float = 0.0
+    max_speed: float = 0.0
 
     @classmethod
     def from_values(cls, p: dict) -> PacingSettings:
         """From the plant node's parameter values (strip_model.plant_schema)."""
         return cls(p['mode'], p['sample_period_s'], p['status_period_s'],
                    p['lockstep.startup_timeout_s'], p['lockstep.channel_timeout_s'],
-                   p['lockstep.resend_period_s'], p['lockstep.wait_for_recording_s'])
+                   p['lockstep.resend_period_s'], p['lockstep.wait_for_recording_s'],
+                   p['lockstep.max_speed'])
 
     @property
     def gates_recording(self) -> bool:
@@ -90,6 +94,7 @@ class Pacer:
         self.overruns = 0
         self.gate_open = settings.gates_recording  # the first step still waits for it
         self._next_status = 0.0
+        self._paced_from, self._paced_steps = None, 0  # lockstep speed cap's reference
 
     def run(self, spin: Callable[[float], None], running: Callable[[], bool]) -> None:
         """``spin(timeout_s)`` serves the node's callbacks for at most that long."""
@@ -129,10 +134,33 @@ class Pacer:
             if not self._wait_for_answers(spin, running, timeout):
                 return
             timeout = self.settings.channel_timeout_s
+            if self.settings.max_speed > 0:
+                self._hold_to_speed(spin, running)
             self._step()
             if not self.loop.live():  # nobody to wait for: still serve parameters, services
                 spin(0)
             self._status_due(self.clock())
+
+    def set_max_speed(self, max_speed: float) -> None:
+        """A new lockstep speed cap (0: none), from the next step on."""
+        self.settings = replace(self.settings, max_speed=float(max_speed))
+        self._paced_from = None
+
+    def _hold_to_speed(self, spin, running) -> None:
+        """Lockstep no faster than ``max_speed`` x wall time: wait (serving callbacks)
+        until the next step is due."""
+        period = self.settings.sample_period_s / self.settings.max_speed
+        now = self.clock()
+        start, steps = self._paced_from, self._paced_steps
+        if start is None or now - (start + steps * period) > RESYNC_SAMPLES * period:
+            self._paced_from, self._paced_steps = now, 1  # no credit to catch up
+            return
+        due = start + steps * period
+        while now < due and running():
+            self._status_due(now)
+            spin(due - now)
+            now = self.clock()
+        self._paced_steps = steps + 1
 
     def _wait_for_answers(self, spin, running, timeout_s: float) -> bool:
         """Wait until the step may go (answered, or the missing declared dead); False
