@@ -98,7 +98,10 @@ def test_first_modes_labels():
 def test_antisymmetric_modes_are_invisible_at_mid_height():
     modes = modal_analysis(build_fe_model(StripParameters()), kgf_to_n(600), 12)
     hidden = [m for m in modes if m.my % 2 == 1]
-    assert hidden and all(m.visibility < 1e-6 for m in hidden)
+    # zero but for rounding: (3,1) at 27.12 Hz sits 0.12 Hz from the visible (2,2) and
+    # their eigenvectors mix at 2e-6 on some CPUs (AMD EPYC, OpenBLAS); visible modes
+    # are 0.7-1.0
+    assert hidden and all(m.visibility < 1e-4 for m in hidden), hidden
 
 
 def test_prestress_choice_matters_for_cross_width_modes(paper):

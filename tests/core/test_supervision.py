@@ -160,6 +160,17 @@ def test_only_parts_are_checked():
         _parser().parse_args(['run', '--only', 'plant,hmi'])
 
 
+def test_a_plant_host_waits_for_the_recorder_on_the_other_host():
+    from strip_line.cli import recording_plan
+    assert recording_plan({}, False, None) == (True, True)
+    assert recording_plan({'record': False}, False, None) == (False, False)
+    assert recording_plan({}, True, None) == (False, False)  # --no-record
+    # two hosts: the plant host records nothing itself but holds for the line's recorder
+    assert recording_plan({}, False, ('plant',)) == (False, True)
+    assert recording_plan({}, False, ('controllers', 'recorder')) == (True, True)
+    assert recording_plan({'record': False}, False, ('plant',)) == (False, False)
+
+
 def test_the_recorder_stopped_last_gets_its_own_stop_timeout(tmp_path):
     """A recorder that needs 1 s to write out its queue after SIGINT is not cut off by
     the nodes' short stop timeout (a SIGKILL would leave its split without an index)."""

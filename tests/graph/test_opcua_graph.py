@@ -155,6 +155,7 @@ def line(module_ros_env, tmp_path_factory):
     try:
         watch.until(lambda: watch.line.get('line', {}).get('state') == 'running', 180,
                     'the line status to say running')
+        _wait_listening(port, 60.0, lambda: logs(info))
         yield info
     finally:
         watch.close()
@@ -168,6 +169,22 @@ def line(module_ros_env, tmp_path_factory):
             if p.poll() is None:
                 p.kill()
         out.close()
+
+
+def _wait_listening(port: int, timeout_s: float, tails) -> None:
+    """Until the OPC UA server accepts TCP connections on ``port`` (it starts beside the
+    line and may come up after the line status says running)."""
+    import socket
+    deadline = time.monotonic() + timeout_s
+    while True:
+        try:
+            with socket.create_connection(('127.0.0.1', port), timeout=1.0):
+                return
+        except OSError:
+            if time.monotonic() > deadline:
+                raise AssertionError(f'the OPC UA server is not listening on port {port} '
+                                     f'after {timeout_s:g} s\n{tails()}') from None
+            time.sleep(0.2)
 
 
 def logs(line, names=('strip_sim', 'strip_status', 'strip_opcua')) -> str:
@@ -224,12 +241,20 @@ def test_browse_the_documented_paths_and_read_what_ros_says(line):
                 ('Scheduler', 'KPpf'), ('Channels', 'Channel2', 'VibrationRms'),
                 ('Line', 'State'), ('Channels', 'Channel2', 'Trend', 'Gap'))]
             await _initial_data(nodes)
-            watch.spin(0.3)
-            ros = watch.line
-            k_ppf, rms, state, gap = [await n.read_value() for n in nodes]
-            return ros, k_ppf, rms, state, gap
-    ros, k_ppf, rms, state, gap = run(check())
-    assert state == ros['line']['state'] == 'running'
+            seen = []  # a loaded machine can stall the lockstep line into a short fault
+            for _ in range(10):
+                watch.spin(0.3)
+                ros = watch.line
+                k_ppf, rms, state, gap = [await n.read_value() for n in nodes]
+                if state == ros['line']['state'] == 'running':
+                    break
+                seen.append((state, ros['line']['state'], ros['line'].get('_message')))
+                await asyncio.sleep(1.0)
+            return ros, k_ppf, rms, state, gap, seen
+    ros, k_ppf, rms, state, gap, seen = run(check())
+    if seen:
+        print(f'line not running at a read (OPC UA state, ROS state, message): {seen}')
+    assert state == ros['line']['state'] == 'running', seen
     assert k_ppf == pytest.approx(float(ros['line']['k_ppf_n_per_m']), rel=1e-3)
     # the same moment within one refresh: the 1 s window moves little in 0.1 s
     assert rms == pytest.approx(float(ros['channel 2']['vibration_rms_m']), rel=0.2)

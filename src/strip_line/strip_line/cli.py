@@ -111,6 +111,15 @@ def ros_environment(environ, line) -> tuple[dict, list[str]]:
     return env, notes
 
 
+def recording_plan(line: dict, no_record: bool, only) -> tuple[bool, bool]:
+    """(record on this host, hold a lockstep plant's first step for the recorder).  The
+    line records unless ``line.record`` is false or ``--no-record`` is given; with
+    ``--only`` the recorder runs here only when named, but a plant here still waits for
+    the line's recorder on the other host."""
+    line_records = bool(line.get('record', True)) and not no_record
+    return line_records and (not only or 'recorder' in only), line_records
+
+
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog='strip-line', description='Run the strip stabilizer '
                                  'line: plant, controllers, scheduler, scenario, recorder.')
@@ -251,13 +260,12 @@ def run(cfg, clock, scenario, scenario_path, specs, args) -> int:
         kinds = {PART_KINDS[p] for p in only if p in PART_KINDS}
         specs = [s for s in specs if s.kind in kinds]
     stamp = datetime.datetime.now().strftime('%Y-%m-%d_%H-%M-%S')
-    record = line.get('record', True) and not args.no_record and (
-        not only or 'recorder' in only)
+    record, gate = recording_plan(line, args.no_record, only)
     recorder_exe = _bin_dir() / RECORDER
     if record and not recorder_exe.exists():
         _say('warning: strip-bag is not installed: not recording')
-        record = False
-    if record and clock == 'lockstep':
+        record = gate = False
+    if gate and clock == 'lockstep':
         for s in specs:
             if s.kind == 'strip_sim':
                 s.parameters.setdefault('lockstep.wait_for_recording_s', RECORDING_WAIT_S)
