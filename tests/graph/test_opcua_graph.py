@@ -477,7 +477,8 @@ def test_killed_server_leaves_the_line_running_and_a_restarted_one_serves(line):
 
     async def read():
         error = None
-        for _ in range(60):
+        deadline = time.monotonic() + 90.0  # within run()'s timeout: fail with the log
+        while time.monotonic() < deadline:
             try:
                 client = await _connect(line, 'hmi')
                 async with client:
@@ -487,9 +488,9 @@ def test_killed_server_leaves_the_line_running_and_a_restarted_one_serves(line):
             except Exception as exc:  # noqa: BLE001 - not serving yet: retry
                 error = exc
                 await asyncio.sleep(1.0)
-        raise AssertionError(f'the restarted server did not serve: {error!r}; '
-                             f'{log.read_text()[-1500:]}')
-    assert run(read(), timeout=120) == 'running'
+        raise AssertionError(f'the restarted server did not serve in 90 s: {error!r}; '
+                             f'{log.read_text()[-3000:]}\n{logs(line)}')
+    assert run(read(), timeout=150) == 'running'
 
 
 def _node_opcua(tmp: Path):
