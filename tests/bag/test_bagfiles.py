@@ -216,6 +216,31 @@ def test_disk_full_is_reported_and_counted(tmp_path):
     assert writer.written + writer.lost + writer.dropped == 50
 
 
+def test_a_writer_too_slow_to_drain_on_close_counts_what_it_abandons(tmp_path):
+    """close() gives the writer its timeout, then stops it at its next message and says
+    how many messages were never written; the bag is closed after it, readable."""
+    import time
+    bag = BagWriter(tmp_path / 'slow', chunk_interval_s=0.5)
+    tid = bag.add_topic('/strip/tension', 'std_msgs/msg/Float64')
+    write = bag.write
+
+    def slow_write(*args):
+        time.sleep(0.01)
+        return write(*args)
+    bag.write = slow_write
+    writer = QueuedBagWriter(bag, queue_size=1000)
+    from synthetic import float64
+    for k in range(500):  # ~5 s of writing
+        writer.put(tid, float64(k), 10**9 + k * 1000)
+    ok = writer.close(timeout_s=0.5)
+    assert not ok
+    assert 300 < writer.abandoned < 500 and writer.lost == writer.abandoned
+    assert writer.written + writer.abandoned == 500
+    assert f'{writer.abandoned} queued messages not written' in writer.error
+    recorded = list(iter_bag(open_bag(tmp_path / 'slow')))
+    assert len(recorded) == writer.written
+
+
 def test_unwritable_output_is_one_line(tmp_path):
     result = run_cli('record', '--output', '/proc/strip-bag-test', '--name', 'x')
     assert result.returncode == 2

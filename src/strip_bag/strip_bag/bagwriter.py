@@ -712,7 +712,9 @@ class QueuedBagWriter:
         self._triggers = collections.deque()
         self._topic_count = 0
         self._unflushed_since: int | None = None
+        self.abandoned = 0  # messages still queued when close() gave up waiting
         self._stop = threading.Event()
+        self._abandon = threading.Event()
         self._lock = threading.Lock()
         self._thread = threading.Thread(target=self._run, name='bag-writer', daemon=True)
         self._thread.start()
@@ -785,6 +787,9 @@ class QueuedBagWriter:
 
     def _run(self):
         while not (self._stop.is_set() and self.queue.empty()):
+            if self._abandon.is_set():
+                self._drop_queue()
+                break
             try:
                 item = self.queue.get(timeout=0.05)
             except queue.Empty:
@@ -869,22 +874,43 @@ class QueuedBagWriter:
             except OSError:
                 self.named.active = None
 
+    def _drop_queue(self):
+        """close() gave up waiting: count what is still queued as abandoned (lost)."""
+        while True:
+            try:
+                self.queue.get_nowait()
+            except queue.Empty:
+                break
+            self.abandoned += 1
+        self.lost += self.abandoned
+
     def _fail(self, exc):
         self.error = f'cannot write {self.bag.bag_dir}: {exc.strerror or exc}'
         LOG.error('%s; recording stopped, messages are now discarded', self.error)
 
     def close(self, timeout_s=30.0) -> bool:
         """Drains the queue, closes the bag (metadata.yaml), an open snapshot and an open
-        named recording.  True when all went well."""
+        named recording.  True when all went well.  A writer still busy after
+        ``timeout_s`` [s] stops at its next message; what is still queued then is counted
+        in ``abandoned`` (and ``lost``) and makes the close fail with that count, before
+        the bag is closed (never under a writer still writing)."""
         self._stop.set()
         self._thread.join(timeout_s)
+        if self._thread.is_alive():
+            self._abandon.set()
+            self._thread.join()
+        write_failed = self.error is not None
+        if self.abandoned and not write_failed:
+            self.error = (f'{self.abandoned} queued messages not written: the writer had '
+                          f'not drained its queue {timeout_s:g} s after the stop')
+            LOG.error('%s', self.error)
         with self._lock:
             if self.named is not None and self.named.active is not None:
                 try:
                     self.named.stop(time.time_ns())
                 except OSError as exc:
                     self.named_error = f'named recording: {exc.strerror or exc}'
-            if self.error is None and self.bag is not None:
+            if not write_failed and self.bag is not None:
                 try:
                     self.bag.close()
                 except OSError as exc:
