@@ -41,6 +41,16 @@ def test_recording_keys_are_checked(tmp_path):
         load_config(bad)
 
 
+def test_the_packaged_line_splits_its_recording_every_hour():
+    """A split releases MCAP's index of the open file (about 6 MB an hour), so a line
+    left running for weeks does not grow the recorder's memory."""
+    from strip_line.cli import recorder_argv
+    rec = load_config()['line']['recording']
+    assert rec['split_duration_s'] == 3600
+    argv = recorder_argv('strip-bag', 'bags', 'run', 'params.yaml', 'scenario.yaml', rec)
+    assert argv[argv.index('--max-bag-duration') + 1] == '3600'
+
+
 def _sleeper(tmp_path, name, process_class, **kwargs):
     # SIGINT at its default (a background shell, e.g. nohup, passes it on ignored)
     argv = [sys.executable, '-c', 'import signal, time\n'

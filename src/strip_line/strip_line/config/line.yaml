@@ -30,7 +30,8 @@ line:
   static_peers: []         # unless ROS_STATIC_PEERS is set: addresses of the other hosts
   recording:               # what the recorder keeps (docs/recording.md, Long recordings)
     continuous: true       # every message into bag_dir/<timestamp>/
-    split_duration_s: 0    # a new split file past this much recorded time (0: never)
+    split_duration_s: 3600 # a new split file past this much recorded time (0: never):
+                           # each split's index is released when it closes
     split_size_mb: 0       # ... or past this size (0: never)
     keep_gb: 0             # retention: delete the oldest whole splits beyond this (0: all)
     keep_hours: 0          # ... or older than this span of recording (0: all)
