@@ -898,7 +898,7 @@ class QueuedBagWriter:
         self._thread.join(timeout_s)
         if self._thread.is_alive():
             self._abandon.set()
-            self._thread.join()
+            self._thread.join(timeout_s)  # one message (and the snapshot's close) more
         write_failed = self.error is not None
         if self.abandoned and not write_failed:
             self.error = (f'{self.abandoned} queued messages not written: the writer had '
