@@ -453,6 +453,9 @@ def _failed_sensor(line, watch):
     assert 'acknowledged' in out
     watch.until(lambda: watch.line['channel 3']['state'] == 'controlling', 30,
                 'channel 3 to control again')
+    # and the line as a whole: its state follows the controllers' next /diagnostics
+    watch.until(lambda: watch.line['line']['state'] == 'running', 30,
+                'the line to say running again')
 
 
 def test_killed_server_leaves_the_line_running_and_a_restarted_one_serves(line):
