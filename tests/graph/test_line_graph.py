@@ -130,10 +130,12 @@ def test_loop_is_bounded_at_0_95_and_grows_at_1_05_kcrit(line):
     np.testing.assert_allclose(on / open_loop, ratio, rtol=0, atol=RATIO_TOLERANCE)
     assert line.probe.status['contact'] == 'none'
     _control(line, 1.05 * kc, 0.0)
-    t, z = line.probe.run_for(7.0)
-    drift = _window_means(t, z)  # the unstable mode is a slow divergence (real root)
+    # the unstable mode is a slow divergence (real root, about 0.5 1/s at 1.05 K_crit): 7 s
+    # grew a 0.7 um start x42 in a CI run, short of twice the 17 um vibration; 10 s: x200
+    t, z = line.probe.run_for(10.0)
+    drift = _window_means(t, z)
     print(f'1.05 K_crit: window-mean drift {drift[0] * 1e6:.2f} -> {drift[-1] * 1e6:.1f} um '
-          'in 7 s')
+          'in 10 s')
     assert drift[-1] > 20.0 * max(drift[0], 1e-7), drift
     assert drift[-1] > 2.0 * np.abs(z[:200]).max(), drift  # beyond the vibration level
     _control(line, 0.0, 0.0)
