@@ -127,13 +127,31 @@ class Scenario:
 
     def tension_at(self, t_s: float) -> float:
         """Scheduled line tension [N] at simulated time t [s]."""
-        return _ramped(self.initial_tension_n, self.segments, t_s)
+        value = self.initial_tension_n
+        for seg in self.segments:
+            if t_s < seg.start_s:
+                break
+            if t_s >= seg.end_s:
+                value = seg.end_n
+            else:
+                w = (t_s - seg.start_s) / (seg.end_s - seg.start_s)
+                value = seg.start_n + w * (seg.end_n - seg.start_n)
+        return value
 
     def line_speed_at(self, t_s: float) -> float | None:
         """Scheduled line speed [m/s] at t [s], None when the scenario gives none."""
         if self.initial_line_speed_m_s is None:
             return None
-        return _ramped(self.initial_line_speed_m_s, self.speed_segments, t_s)
+        value = self.initial_line_speed_m_s
+        for seg in self.speed_segments:
+            if t_s < seg.start_s:
+                break
+            if t_s >= seg.end_s:
+                value = seg.end_n
+            else:
+                w = (t_s - seg.start_s) / (seg.end_s - seg.start_s)
+                value = seg.start_n + w * (seg.end_n - seg.start_n)
+        return value
 
     def actions_between(self, t0_s: float, t1_s: float) -> list:
         """Parameter actions due in (t0, t1] (t0 < 0 includes those at 0)."""
@@ -148,21 +166,6 @@ class Scenario:
 
     def ramping(self, t_s: float) -> bool:
         return any(s.start_s <= t_s < s.end_s for s in self.segments)
-
-
-def _ramped(initial: float, segments, t_s: float) -> float:
-    """The value at t [s] of ``initial`` changed by linear ramps (start_s, end_s, start_n,
-    end_n), in time order."""
-    value = initial
-    for seg in segments:
-        if t_s < seg.start_s:
-            break
-        if t_s >= seg.end_s:
-            value = seg.end_n
-        else:
-            w = (t_s - seg.start_s) / (seg.end_s - seg.start_s)
-            value = seg.start_n + w * (seg.end_n - seg.start_n)
-    return value
 
 
 def _number(where: str, value, low: float | None = None, high: float | None = None) -> float:
