@@ -375,6 +375,11 @@ def test_every_received_message_equals_the_recorded_one_with_its_stamp(line):
         for _, data in received:
             msg = store.deserialize_cdr(data, name)
             stamp = _key(msg)
+            if topic == '/strip/plant_status' and stamp == '0.000':
+                # the lockstep plant holds its first step for the recorder and publishes
+                # its status meanwhile: several different ones at 0.000, some of them
+                # before the recorder subscribed
+                continue
             if stamp not in recorded[topic]:
                 # best effort: the recorder lost this sample, the client did not (or, for
                 # a latched topic, it came before the recorder's subscription)
