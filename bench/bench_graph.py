@@ -116,7 +116,7 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
     clients = []
     if 'opcua' in extras:
         opcua_port = _opcua_setup(tmp)
-        nodes['strip_opcua'] = ('strip_opcua', {'use_sim_time': True, 'port': opcua_port,
+        nodes['strip_opcua'] = ('strip_opcua', {'use_sim_time': False, 'port': opcua_port,
                                                 'pki_dir': str(tmp / 'pki'),
                                                 'users_file': str(tmp / 'users.yaml')})
     params = tmp / 'params.yaml'
@@ -173,6 +173,7 @@ def run_graph(mode: str, seconds: float, sched: str, record: bool, tmp: Path,
         spin_until(lambda: statuses and float(statuses[-1][1]['sim_time_s']) > 3.0
                    and statuses[-1][1]['timed_out_channels'] == 'none', 120)
         if 'opcua' in extras:  # two clients subscribed to every variable, 100 ms
+            _wait_listening(opcua_port, 60.0)
             for k in range(2):
                 clients.append(subprocess.Popen(
                     [sys.executable, str(Path(__file__).parent / 'opcua_client.py'),
@@ -239,6 +240,21 @@ def _free_port() -> int:
     with socket.socket() as sock:
         sock.bind(('127.0.0.1', 0))
         return sock.getsockname()[1]
+
+
+def _wait_listening(port: int, timeout_s: float) -> None:
+    """Until the OPC UA server accepts connections on 127.0.0.1:port (it builds its
+    address space and certificate after the line has started)."""
+    import socket
+    end = time.monotonic() + timeout_s
+    while True:
+        try:
+            with socket.create_connection(('127.0.0.1', port), timeout=1.0):
+                return
+        except OSError:
+            if time.monotonic() > end:
+                raise
+            time.sleep(0.2)
 
 
 def _opcua_setup(tmp: Path) -> int:

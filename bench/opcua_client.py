@@ -28,7 +28,16 @@ async def main(url, cert, key, user, password, seconds):
         def datachange_notification(self, node, val, data):
             count[0] += 1
 
-    async with client:
+    end = time.monotonic() + 60  # the server may still be starting: retry the connection
+    while True:
+        try:
+            await client.connect()
+            break
+        except OSError:
+            if time.monotonic() > end:
+                raise
+            await asyncio.sleep(0.5)
+    try:
         idx = await client.get_namespace_index('http://strip-stabilizer.invalid/UA/'
                                                'StripStabilizer/')
         root = await client.nodes.objects.get_child(f'{idx}:StripStabilizer')
@@ -49,6 +58,8 @@ async def main(url, cert, key, user, password, seconds):
         print(json.dumps({'variables': len(variables),
                           'notifications_per_s': round(count[0] / (time.monotonic() - t0), 1)}),
               flush=True)
+    finally:
+        await client.disconnect()
 
 
 if __name__ == '__main__':

@@ -369,7 +369,9 @@ def node_specs(cfg: dict, clock: str, scenario_file: str) -> list[NodeSpec]:
     opcua_source = line.get('tension_source', 'scenario') == 'opcua'
     if line.get('opcua', True):
         sched_p = params.get('gain_scheduler', {})
-        opc = dict(params.get('strip_opcua', {}), use_sim_time=sim_time,
+        # the OPC UA server does not follow /clock (its /diagnostics carry the line time of
+        # the line status; its values the wall-clock time HMIs expect)
+        opc = dict(params.get('strip_opcua', {}), use_sim_time=False,
                    tension_source=line.get('tension_source', 'scenario'),
                    controller_nodes=['/' + n for n in names],
                    scheduler_node='/gain_scheduler' if line.get('scheduler', True) else '',

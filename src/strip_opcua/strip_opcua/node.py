@@ -44,6 +44,7 @@ class RosSide:
         self._lock = threading.Lock()
         self._line_status = None
         self._line_status_wall = math.nan
+        self._line_time_s = 0.0  # line (simulated) time of the newest line status
         self.rings = TrendRings()
         node.create_subscription(DiagnosticArray, topics.LINE_STATUS, self._on_line_status,
                                  qos.latched())
@@ -74,8 +75,11 @@ class RosSide:
             entry['_level'] = lv[0] if isinstance(lv, (bytes, bytearray)) else int(lv)
             entry['_message'] = st.message
             doc[st.name] = entry
+        line_time = _seconds(doc.get('line', {}).get('line_time_s'))
         with self._lock:
             self._line_status, self._line_status_wall = doc, time.time()
+            if line_time is not None:
+                self._line_time_s = line_time
 
     def _latest_status(self):
         with self._lock:
@@ -144,11 +148,16 @@ class RosSide:
 
     def _publish_diagnostics(self) -> None:
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+        from builtin_interfaces.msg import Time
         with self._lock:
             age = time.time() - self._line_status_wall
+            line_ns = int(round(self._line_time_s * 1e9))
         level, message = server_health(age, self.p['stale_after_s'])
         arr = DiagnosticArray()
-        arr.header.stamp = self.node.get_clock().now().to_msg()
+        # stamped with the line's time as the other nodes' /diagnostics are, from the line
+        # status (at most one status period old) rather than /clock: following the plant's
+        # 200 Hz /clock cost this process about 4 % of a core (bench/bench_graph.py)
+        arr.header.stamp = Time(sec=line_ns // 10**9, nanosec=line_ns % 10**9)
         arr.status.append(DiagnosticStatus(
             level=bytes([level]), name=f'{self.node.get_name()}: server',
             hardware_id='strip_opcua', message=message, values=[
@@ -157,6 +166,15 @@ class RosSide:
         self.diag_pub.publish(arr)
 
     endpoint = ''
+
+
+def _seconds(text) -> float | None:
+    """A line time [s] from its /strip/line_status text; None unless finite and >= 0."""
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        return None
+    return value if math.isfinite(value) and value >= 0 else None
 
 
 def config_from(p: dict) -> ServerConfig:

@@ -14,6 +14,7 @@ import socket
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 from asyncua import Server, ua
 from asyncua.crypto.cert_gen import setup_self_signed_certificate
 from asyncua.crypto.permission_rules import PermissionRuleset, User, UserRole
@@ -171,12 +172,26 @@ class FolderTrust:
             raise
 
 
+_VARIANT_TYPES = {'Double': ua.VariantType.Double, 'Boolean': ua.VariantType.Boolean,
+                  'String': ua.VariantType.String, 'Int32': ua.VariantType.Int32,
+                  'UInt32': ua.VariantType.UInt32, 'UInt16': ua.VariantType.UInt16,
+                  'DateTime': ua.VariantType.DateTime, 'DoubleArray': ua.VariantType.Double}
+
+
 def _variant(datatype: str, value):
-    kinds = {'Double': ua.VariantType.Double, 'Boolean': ua.VariantType.Boolean,
-             'String': ua.VariantType.String, 'Int32': ua.VariantType.Int32,
-             'UInt32': ua.VariantType.UInt32, 'UInt16': ua.VariantType.UInt16,
-             'DateTime': ua.VariantType.DateTime, 'DoubleArray': ua.VariantType.Double}
-    return ua.Variant(value, kinds[datatype])
+    return ua.Variant(value, _VARIANT_TYPES[datatype])
+
+
+class _SharedDataValue(ua.DataValue):
+    """A DataValue that nobody changes after the server writes it.  asyncua deep-copies a
+    written value once per monitored item (MonitoredItemValues.set_current_datavalue);
+    with two clients those copies were two thirds of the server's CPU.  Every write makes
+    a new value, so the monitored items may share it."""
+
+    __slots__ = ()
+
+    def __deepcopy__(self, memo):
+        return self
 
 
 _INITIAL = {'Double': math.nan, 'Boolean': False, 'String': '', 'Int32': 0, 'UInt32': 0,
@@ -205,6 +220,7 @@ class StripOpcServer:
         self.idx = 0
         self.nodes: dict[tuple, object] = {}
         self._last: dict[tuple, tuple] = {}
+        self._raw: dict[tuple, object] = {}  # path -> its /strip/line_status text last seen
         # analog scalars are written when they move by 1e-4 of their EURange (an absolute
         # deadband: HMIs show 4 digits; every change of a 9-digit value would notify)
         self._resolution = {v.path: 1e-4 * (v.eu_range[1] - v.eu_range[0])
@@ -368,7 +384,10 @@ class StripOpcServer:
     # --- refresh --------------------------------------------------------------------------
     async def _set(self, path: tuple, datatype: str, value, status: str = 'Good',
                    source_time: datetime.datetime | None = None) -> None:
-        key = (value if not isinstance(value, list) else tuple(value), status)
+        if isinstance(value, np.ndarray):  # a trend block: compared as bytes, sent as a list
+            key, value = (value.tobytes(), status), value.tolist()
+        else:
+            key = (value if not isinstance(value, list) else tuple(value), status)
         last = self._last.get(path)
         if last == key and path != ('Line', 'Heartbeat'):
             return
@@ -378,7 +397,7 @@ class StripOpcServer:
                 and abs(value - last[0]) < step:
             return  # below the display resolution: no notification
         self._last[path] = key
-        dv = ua.DataValue(_variant(datatype, value),
+        dv = _SharedDataValue(_variant(datatype, value),
                           StatusCode=ua.StatusCode(getattr(ua.StatusCodes, status)),
                           SourceTimestamp=source_time,
                           ServerTimestamp=datetime.datetime.now(datetime.UTC))
@@ -400,15 +419,21 @@ class StripOpcServer:
             status_name, key = var.source
             entry = (ls or {}).get(status_name)
             if stale or entry is None:
+                self._raw.pop(var.path, None)
                 code = 'BadWaitingForInitialData' if ls is None else 'BadNoCommunication'
                 await self._set(var.path, var.datatype, _INITIAL[var.datatype], code, stamp)
                 continue
             if var.path[0] == 'Channels' and entry.get('stale') == 'true' and \
                     key not in ('state', 'health', 'health_name', '_message'):
+                self._raw.pop(var.path, None)
                 await self._set(var.path, var.datatype, _INITIAL[var.datatype],
                                 'BadNoCommunication', stamp)
                 continue
-            value, known = model.convert(var.datatype, entry.get(key, 'nan'))
+            raw = entry.get(key, 'nan')
+            if self._raw.get(var.path) == raw:
+                continue  # the same text as written last: nothing to convert or compare
+            self._raw[var.path] = raw
+            value, known = model.convert(var.datatype, raw)
             await self._set(var.path, var.datatype, value,
                             'Good' if known else 'BadWaitingForInitialData', stamp)
         await self._refresh_trends(snap)
@@ -428,9 +453,9 @@ class StripOpcServer:
             code = 'Good' if snap.now_wall - received <= self.config.stale_after_s else \
                 'BadNoCommunication'
             stamp = _utc(received)
-            await self._set(base + ('Gap',), 'DoubleArray', [float(g) for g in gaps], code,
+            await self._set(base + ('Gap',), 'DoubleArray', np.asarray(gaps, float), code,
                             stamp)
-            await self._set(base + ('Force',), 'DoubleArray', [float(f) for f in forces], code,
+            await self._set(base + ('Force',), 'DoubleArray', np.asarray(forces, float), code,
                             stamp)
             await self._set(base + ('StartTime',), 'Double', float(start), code, stamp)
             await self._set(base + ('SamplePeriod',), 'Double', float(period), code, stamp)
