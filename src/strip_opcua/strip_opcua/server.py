@@ -398,9 +398,9 @@ class StripOpcServer:
             return  # below the display resolution: no notification
         self._last[path] = key
         dv = _SharedDataValue(_variant(datatype, value),
-                          StatusCode=ua.StatusCode(getattr(ua.StatusCodes, status)),
-                          SourceTimestamp=source_time,
-                          ServerTimestamp=datetime.datetime.now(datetime.UTC))
+                              StatusCode=ua.StatusCode(getattr(ua.StatusCodes, status)),
+                              SourceTimestamp=source_time,
+                              ServerTimestamp=datetime.datetime.now(datetime.UTC))
         await self.server.write_attribute_value(self.nodes[path].nodeid, dv)
 
     async def refresh(self, snap: Snapshot) -> None:
