@@ -13,7 +13,7 @@ BIN = Path(sys.prefix) / 'bin'
 def test_joint_state_blocks_are_what_rclpy_reads_and_writes():
     from rclpy.serialization import deserialize_message, serialize_message
     from sensor_msgs.msg import JointState
-    from strip_line.simulate import JointStateBlock
+    from strip_ros_common.cdr import JointStateBlock
     from strip_ros_common import topics
 
     names = topics.gap_names(5)
@@ -32,6 +32,30 @@ def test_joint_state_blocks_are_what_rclpy_reads_and_writes():
         msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(int(ns), 1_000_000_000)
         _same_but_padding(eff_rows[i].tobytes(), serialize_message(msg))
         assert deserialize_message(eff_rows[i].tobytes(), JointState) == msg
+
+
+def test_one_joint_state_is_a_row_of_the_block_and_what_rclpy_reads():
+    """The plant publishes JointStateBlock.one(...) bytes instead of message objects."""
+    import pytest
+    from rclpy.serialization import deserialize_message, serialize_message
+    from sensor_msgs.msg import JointState
+    from strip_ros_common import topics
+    from strip_ros_common.cdr import JointStateBlock
+
+    names = topics.gap_names(5)
+    rng = np.random.default_rng(1)
+    pos, vel = rng.standard_normal(5), rng.standard_normal(5)
+    block = JointStateBlock(names, 5, 5, 0)
+    for ns in (0, 999_999_999, 1_000_000_000, 12_345_678_901):
+        data = block.one(ns, position=pos, velocity=vel)
+        assert data == block.encode(np.array([ns]), position=pos[None], velocity=vel[None])[0] \
+            .tobytes()
+        msg = JointState(name=names, position=pos.tolist(), velocity=vel.tolist())
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(ns, 1_000_000_000)
+        _same_but_padding(data, serialize_message(msg))
+        assert deserialize_message(data, JointState) == msg
+    with pytest.raises(ValueError, match='expected 5 values, got 4'):
+        block.one(0, position=pos[:4], velocity=vel)
 
 
 def _same_but_padding(ours: bytes, theirs: bytes) -> None:

@@ -26,55 +26,9 @@ from pathlib import Path
 import numpy as np
 
 from strip_ros_common import topics
+from strip_ros_common.cdr import CDR_LE, JointStateBlock
 from strip_ros_common.status_keys import (Command as CommandKeys, Plant as PlantKeys,
                                          Scheduler as SchedKeys, command_status_name)
-
-CDR_LE = b'\x00\x01\x00\x00'
-
-
-def _align(n: int, a: int) -> int:
-    return (n + a - 1) // a * a
-
-
-class JointStateBlock:
-    """CDR (little endian) of sensor_msgs/JointState messages with fixed names and array
-    lengths, many at once: the layout is computed once, a block of messages is a numpy
-    array of that template with the stamps and values written into it."""
-
-    def __init__(self, names, n_position: int, n_velocity: int, n_effort: int):
-        body = bytearray(8)  # stamp sec, nanosec
-        body += struct.pack('<I', 1) + b'\x00'  # frame_id ''
-        body += b'\x00' * (_align(len(body), 4) - len(body))
-        body += struct.pack('<I', len(names))
-        for name in names:
-            body += b'\x00' * (_align(len(body), 4) - len(body))
-            raw = name.encode() + b'\x00'
-            body += struct.pack('<I', len(raw)) + raw
-        self.offsets = []
-        for count in (n_position, n_velocity, n_effort):
-            body += b'\x00' * (_align(len(body), 4) - len(body))
-            body += struct.pack('<I', count)
-            if count:
-                body += b'\x00' * (_align(len(body), 8) - len(body))
-            self.offsets.append(len(body) + 4)
-            body += b'\x00' * (8 * count)
-        self.counts = (n_position, n_velocity, n_effort)
-        self.template = np.frombuffer(CDR_LE + bytes(body), dtype=np.uint8)
-        self.size = self.template.size
-
-    def encode(self, stamps_ns: np.ndarray, position=None, velocity=None, effort=None):
-        """(n, size) uint8 array: one message per row."""
-        n = len(stamps_ns)
-        out = np.tile(self.template, (n, 1))
-        stamps_ns = np.asarray(stamps_ns, dtype=np.int64)
-        out[:, 4:8] = (stamps_ns // 1_000_000_000).astype('<i4').view(np.uint8).reshape(n, 4)
-        out[:, 8:12] = (stamps_ns % 1_000_000_000).astype('<u4').view(np.uint8).reshape(n, 4)
-        for values, off, count in zip((position, velocity, effort), self.offsets, self.counts):
-            if count:
-                raw = np.ascontiguousarray(values, dtype='<f8').view(np.uint8)
-                out[:, off:off + 8 * count] = raw.reshape(n, 8 * count)
-        return out
-
 
 class BagSink:
     """Writes what the simulated line publishes into a bag (module docstring)."""

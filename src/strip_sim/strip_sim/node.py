@@ -30,6 +30,7 @@ from strip_model.plant_supervision import (LoopCoordinator, PlantLineSpeed, Tens
 from strip_model.simulation import StripSimulation
 
 from strip_ros_common import qos, topics
+from strip_ros_common.cdr import JointStateBlock
 from strip_ros_common.commands import OperatorCommands
 from strip_ros_common.main import run_node
 from strip_ros_common.params import declare_schema
@@ -79,7 +80,13 @@ class StripSimNode(Node):
                                   line_speed=PlantLineSpeed(p))  # the roll follows the line
         self.pacer = Pacer(PacingSettings.from_values(p), self.loop, self, self.get_logger())
         self.period = StatusPeriod(time.monotonic())
-        self._gap_msg = None
+        # the JointState streams go out as CDR bytes written into a template (no message
+        # objects: building and converting them was most of a publication's cost)
+        self._gap_cdr = JointStateBlock(self.gap_names, N_CH, 0, 0)
+        self._truth_cdr = JointStateBlock(self.gap_names, N_CH, N_CH, 0)
+        self._force_cdr = JointStateBlock(self.act_names, 0, 0, N_CH)
+        self._gap_bytes = None  # the current sample as published, and its stamp
+        self._gap_stamp = None
         self._contact_reported = False
         self.truth_every = p['publish.truth_every']
         self.clock_every = p['publish.clock_every']
@@ -175,35 +182,26 @@ class StripSimNode(Node):
     # -- outputs ----------------------------------------------------------------
     def resend(self) -> None:
         """Publish the current sample again (lockstep: lost or undiscovered)."""
-        self.clock_pub.publish(Clock(clock=self._gap_msg.header.stamp))
-        self.gap_pub.publish(self._gap_msg)
-
-    def _joint_state(self, stamp, names, **fields) -> JointState:
-        msg = JointState()
-        msg.header.stamp = stamp
-        msg.name = names
-        for key, value in fields.items():
-            setattr(msg, key, value.tolist())
-        return msg
+        self.clock_pub.publish(Clock(clock=self._gap_stamp))
+        self.gap_pub.publish(self._gap_bytes)
 
     def _publish_sample(self, sample) -> None:
         ns = self.sim.step_index * self.dt_ns
         stamp = _stamp(ns)
         if self.sim.step_index % self.clock_every == 0:
             self.clock_pub.publish(Clock(clock=stamp))
-        self._gap_msg = self._joint_state(stamp, self.gap_names, position=sample.gaps_m)
+        self._gap_bytes = self._gap_cdr.one(ns, position=sample.gaps_m)
+        self._gap_stamp = stamp
         self.loop.sample_sent(ns, time.perf_counter())
-        self.gap_pub.publish(self._gap_msg)
+        self.gap_pub.publish(self._gap_bytes)
         reading = self.sim.tension_reading_n
         if self.tension_pub is not None and self.meter.due(reading, ns):
             self.tension_pub.publish(Float64(data=reading))
         if self.sim.step_index % self.truth_every:
             return
-        self.truth_pub.publish(self._joint_state(stamp, self.gap_names,
-                                                 position=sample.displacement_m,
-                                                 velocity=sample.velocity_m_s))
-        self.force_pub.publish(self._joint_state(stamp, self.act_names,
-                                                 effort=sample.force_applied_n))
+        self.truth_pub.publish(self._truth_cdr.one(ns, position=sample.displacement_m,
+                                                   velocity=sample.velocity_m_s))
+        self.force_pub.publish(self._force_cdr.one(ns, effort=sample.force_applied_n))
 
     def status(self) -> DiagnosticStatus:
         """The plant's status (also on /diagnostics): faults, tension, limits, stats."""
