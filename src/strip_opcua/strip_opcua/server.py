@@ -185,7 +185,7 @@ def _variant(datatype: str, value):
 class _SharedDataValue(ua.DataValue):
     """A DataValue that nobody changes after the server writes it.  asyncua deep-copies a
     written value once per monitored item (MonitoredItemValues.set_current_datavalue);
-    with two clients those copies were two thirds of the server's CPU.  Every write makes
+    with two clients those copies were the server's largest cost.  Every write makes
     a new value, so the monitored items may share it."""
 
     __slots__ = ()
