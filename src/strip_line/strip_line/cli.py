@@ -361,7 +361,10 @@ def run(cfg, clock, scenario, scenario_path, specs, args) -> int:
                 _say(('warning: ' if e.kind != 'restarted' else '') + e.text)
             if any(e.kind == 'restarted' for e in events):
                 _write_pids(log_dir, pm)
-            died = [c for c in pm.exited() if c.name not in dead_reported]
+            # a scenario that ended between its check above and now has finished: the next
+            # turn of the loop ends the run (it was reported as a dead node)
+            died = [c for c in pm.exited() if c.name not in dead_reported
+                    and not (c.name == 'strip_scenario' and c.poll() == 0)]
             for c in died:
                 dead_reported.add(c.name)
                 _say(f'error: node {c.name} (pid {c.pid}) exited with code {c.poll()}'
